@@ -71,7 +71,7 @@ _STALE_TMP_SECONDS = 3600
 
 
 def _say(report: Report, message: str) -> None:
-    report(f"[foampile] {message}")
+    report(message)
 
 
 def _is_root() -> bool:

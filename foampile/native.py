@@ -407,7 +407,7 @@ def build_library(source_dir: Path, headers: Path, dest: Path, log_path: Path, r
         (tmp / "obj").mkdir()
         stage.mkdir()
         count = f"{len(plan.sources)} source file" + ("s" if len(plan.sources) != 1 else "")
-        report(f"[foampile] compiling {plan.library}.so ({count}) ...")
+        report(f"compiling {plan.library}.so ({count}) ...")
         start = time.monotonic()
         ok, log = _compile_and_link(plan, tmp / "obj", stage / dest.name)
         log_path.write_text(log)
@@ -416,7 +416,7 @@ def build_library(source_dir: Path, headers: Path, dest: Path, log_path: Path, r
                 f"building {plan.library}.so failed: {_first_error(log)} (full log: {log_path})"
             )
         _move_into_place(stage, dest.parent)
-        report(f"[foampile] built {dest} in {time.monotonic() - start:.1f} s")
+        report(f"built {dest} in {time.monotonic() - start:.1f} s")
         return dest
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

@@ -131,7 +131,7 @@ def test_ensure_openfoam_reports_present(monkeypatch: pytest.MonkeyPatch) -> Non
     monkeypatch.setattr(openfoam, "find_openfoam", lambda: install)
     messages: list[str] = []
     assert bootstrap.ensure_openfoam(messages.append) == install
-    assert messages == ["[foampile] OpenFOAM v1912: present"]
+    assert messages == ["OpenFOAM v1912: present"]
 
 
 def test_ensure_openfoam_not_root_names_the_command(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -151,7 +151,7 @@ def test_ensure_openfoam_installs_only_openfoam(monkeypatch: pytest.MonkeyPatch)
     messages: list[str] = []
     bootstrap.ensure_openfoam(messages.append)
     assert ran == [["apt-get", "update"], ["apt-get", "install", "-y", "--no-install-recommends", "openfoam"]]
-    assert messages[0] == "[foampile] installing Debian package openfoam ..."
+    assert messages[0] == "installing Debian package openfoam ..."
 
 
 # ------------------------------------------------------------------------------------------
@@ -244,7 +244,7 @@ def test_ensure_headers_is_idempotent(cache: Path) -> None:
     tarball.unlink()  # a second run must not even look at it
     messages: list[str] = []
     assert bootstrap.ensure_headers(messages.append) == headers
-    assert messages == [f"[foampile] OpenFOAM headers: present ({headers})"]
+    assert messages == [f"OpenFOAM headers: present ({headers})"]
 
 
 def test_ensure_headers_redoes_an_interrupted_extraction(cache: Path) -> None:
@@ -344,4 +344,4 @@ def test_ensure_library_reports_a_cached_library(cache: Path, monkeypatch: pytes
     monkeypatch.setattr(native, "build_library", lambda *a, **k: pytest.fail("must not rebuild"))
     messages: list[str] = []
     assert bootstrap.ensure_library(messages.append) == expected
-    assert messages == [f"[foampile] viscosity library: present ({expected})"]
+    assert messages == [f"viscosity library: present ({expected})"]
