@@ -5,5 +5,4 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/_venv.sh"
 cd "$here"
-foampile bootstrap
 foampile demo --preset "${1:-case-i}" "runs/${1:-case-i}"
