@@ -19,7 +19,7 @@ import jinja2
 
 from . import __version__
 from .config import GRAVITY, Scene, scene_from_dict, scene_to_dict
-from .domain import mesh_for, partial_slip_fraction, resolve
+from .domain import mesh_for, resolve
 from .errors import FoampileError
 from .resources import templates_dir
 
@@ -43,7 +43,6 @@ def render_context(scene: Scene, library: Path) -> dict[str, Any]:
     """Every value the templates use, computed once from the scene."""
     mesh = mesh_for(scene)
     resolved = resolve(scene)
-    wall_distance = {"back": 0.5 * mesh.dx, "floor": 0.5 * mesh.dy, "far": 0.5 * mesh.dx}
     # A first step well inside the Courant limit; the adaptive step takes over at once.
     initial_delta_t = 0.05 * min(mesh.dx, mesh.dy) / (GRAVITY * scene.pile.height) ** 0.5
     return {
@@ -57,9 +56,6 @@ def render_context(scene: Scene, library: Path) -> dict[str, Any]:
         "alpha_field": ALPHA_FIELD,
         "gravity": GRAVITY,
         "air_kinematic_viscosity": scene.air.viscosity / scene.air.density,
-        "slip_fraction": {
-            wall: partial_slip_fraction(resolved.slip_length, d) for wall, d in wall_distance.items()
-        },
         "initial_delta_t": f"{initial_delta_t:.3g}",
     }
 
@@ -145,6 +141,22 @@ def write_case(scene: Scene, case_dir: Path, library: Path, *, force: bool = Fal
         if staging.exists():
             shutil.rmtree(staging)
     return case_dir
+
+
+def written_times(case_dir: Path, field: str | None = None) -> list[str]:
+    """The case's written time folders as named, in time order: those of processor0 when the case is
+    decomposed (a parallel run writes there), and only those holding ``field`` if one is given."""
+    case_dir = Path(case_dir)
+    root = case_dir / "processor0" if (case_dir / "processor0").is_dir() else case_dir
+    names = []
+    for entry in root.iterdir():
+        try:
+            float(entry.name)
+        except ValueError:
+            continue
+        if entry.is_dir() and (field is None or (entry / field).is_file()):
+            names.append(entry.name)
+    return sorted(names, key=float)
 
 
 def read_case_scene(case_dir: Path) -> Scene:

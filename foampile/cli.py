@@ -6,6 +6,7 @@ Expected failures (``FoampileError``) print one line and exit non-zero, without 
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 from pathlib import Path
 from typing import Callable, Sequence
@@ -65,7 +66,7 @@ def cmd_setup(args: argparse.Namespace) -> int:
 def cmd_run(args: argparse.Namespace) -> int:
     from .runner import run_case
 
-    run_case(Path(args.case_dir), report=say)
+    run_case(Path(args.case_dir), ranks=args.np, retry=args.retry, report=say)
     return 0
 
 
@@ -96,11 +97,120 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _ranks(text: str) -> int:
+    if not text.isdigit() or not 1 <= int(text) <= 256:
+        raise argparse.ArgumentTypeError(f"--np {text!r}: give a whole number of ranks from 1 to 256")
+    return int(text)
+
+
+def _numbers(text: str) -> list[float]:
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a comma-separated list of numbers") from None
+    if not values or any(v <= 0 for v in values):
+        raise argparse.ArgumentTypeError(f"{text!r}: give positive numbers, e.g. 0.005,0.004")
+    return values
+
+
+def cmd_study(args: argparse.Namespace) -> int:
+    from .study import run_study, settings_grid
+
+    base = _load(args)
+    run_study(
+        base, args.set, settings_grid(args.cell_sizes, args.max_courant), Path(args.out_dir),
+        preset=args.preset, config=Path(args.config) if args.config else None, tolerance=args.tolerance,
+        report=say,
+    )
+    return 0
+
+
 def cmd_keys(args: argparse.Namespace) -> int:
     rows = describe_keys()
     width = max(len(r[0]) for r in rows)
     for key, default, unit, doc in rows:
         print(f"{key:<{width}}  {default:<22} {unit:<28} {doc}")
+    return 0
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    """A grid of cases from a base scene and --vary KEY=V1,V2,...; results in OUT_DIR/sweep.csv."""
+    from .sweep import Base, build_grid, parse_vary, run_sweep, sweep_exit_code
+
+    base = Base(Path(args.config) if args.config else None, args.preset, tuple(args.set))
+    axes = [parse_vary(v) for v in args.vary]
+    if args.dry_run:
+        from .config import ConfigError
+
+        for point in build_grid(axes, base.load(), args.keep):
+            try:
+                base.load(point.overrides)
+                note = ""
+            except ConfigError as error:
+                note = f"  (invalid: {error})"
+            say(f"{Path(args.out_dir) / point.name}: --set {' --set '.join(point.overrides)}{note}")
+        return 0
+    if args.slurm:
+        return _submit_sweep(args, base, axes)
+    results = run_sweep(
+        base, axes, Path(args.out_dir), keep=args.keep, jobs=args.jobs, ranks=args.np, force=args.force,
+        retry=args.retry, report=lambda m: say(f"sweep: {m}"),
+    )
+    failed = [r for r in results if r.status != "at_rest"]
+    say(f"sweep: {len(results) - len(failed)}/{len(results)} cases at rest -> {Path(args.out_dir) / 'sweep.csv'}"
+        + (f"; not at rest: {', '.join(f'{r.name} ({r.status})' for r in failed)}" if failed else ""))
+    say(f"next: foampile report {args.out_dir} -o {Path(args.out_dir) / 'report'}")
+    return sweep_exit_code(results)
+
+
+def _submit_sweep(args: argparse.Namespace, base, axes) -> int:
+    """--slurm: render the cases here, then one array task per case on the cluster."""
+    from .cluster import submit, write_array_job
+    from .sweep import plan_sweep
+
+    out_dir = Path(args.out_dir)
+    _, ready, invalid = plan_sweep(base, axes, out_dir, keep=args.keep, ranks=args.np, force=args.force,
+                                   report=lambda m: say(f"sweep: {m}"))
+    script = write_array_job(out_dir, ranks=args.np, retry=args.retry, partition=args.partition,
+                             time_limit=args.time_limit)
+    say(f"sweep: {len(ready)} case(s) rendered" + (f", {len(invalid)} invalid" if invalid else "") + f"; {script}")
+    if args.no_submit:
+        say(f"next: sbatch {script}   then: foampile gather {out_dir}")
+        return 0
+    job = submit(script)
+    say(f"sweep: submitted Slurm array job {job}; when it is done: foampile gather {out_dir}")
+    return 0
+
+
+def cmd_sweep_task(args: argparse.Namespace) -> int:
+    """One array task of a Slurm sweep: run and post-process case INDEX of OUT_DIR/sweep.json."""
+    from .cluster import run_array_task
+
+    status = run_array_task(Path(args.out_dir), args.index, ranks=args.np, retry=args.retry)
+    say(f"sweep-task {args.index}: {status['status']}" + (f" ({status['reason']})" if status.get("reason") else ""))
+    return 0 if status["status"] == "at_rest" else 1
+
+
+def cmd_gather(args: argparse.Namespace) -> int:
+    """The results of a Slurm sweep (or any sweep folder) into OUT_DIR/sweep.csv."""
+    from .cluster import gather
+    from .sweep import RESULTS_FILE, format_result, sweep_exit_code
+
+    results = gather(Path(args.out_dir))
+    for result in results:
+        say(format_result(result))
+    say(f"gather: {sum(r.status == 'at_rest' for r in results)}/{len(results)} cases at rest"
+        f" -> {Path(args.out_dir) / RESULTS_FILE}")
+    return sweep_exit_code(results)
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    """An HTML report with PNG figures of one or more cases or sweeps."""
+    from .report import write_report
+
+    index = write_report([Path(d) for d in args.dirs], Path(args.output), title=args.title,
+                         dead_zone_speed=args.dead_zone_speed, report=say)
+    say(f"report: {index}")
     return 0
 
 
@@ -134,6 +244,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = add("run", cmd_run, "mesh, fill and run a case to rest, with live progress")
     p.add_argument("case_dir")
+    p.add_argument("--retry", action="store_true", help="run a case whose earlier run failed again, from its last written time")
+    p.add_argument("--np", type=_ranks, default=1, metavar="N", help="MPI ranks (decomposePar + mpirun), default 1")
 
     p = add("post", cmd_post, "write profiles, summary and plot of a run into CASE_DIR/post")
     p.add_argument("case_dir")
@@ -143,11 +255,61 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--preset", default="case-i", choices=preset_names())
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
 
+    p = add("study", cmd_study, "speed against accuracy: run a scene at several cell sizes and Courant numbers")
+    _add_scene_arguments(p)
+    p.add_argument("--cell-sizes", type=_numbers, required=True, metavar="DX,DX,...", help="cell sizes [m]")
+    p.add_argument("--max-courant", type=_numbers, default=[0.5], metavar="CO,CO,...",
+                   help="maximum Courant numbers (default 0.5)")
+    p.add_argument("--tolerance", type=float, default=0.03, help="accepted relative error (default 0.03)")
+    p.add_argument("out_dir")
+
+    p = add("sweep", cmd_sweep, "run a grid of cases, --vary KEY=V1,V2,..., concurrently; results in OUT_DIR/sweep.csv")
+    _add_scene_arguments(p)
+    p.add_argument("--vary", action="append", required=True, metavar="KEY=V1,V2,...",
+                   help="a scene key and its values (repeatable: the grid is every combination);"
+                        " pile.aspect_ratio=A1,A2,... sets pile.length and pile.height (see --keep)")
+    p.add_argument("--keep", choices=["area", "length", "height"], default="area",
+                   help="what pile.aspect_ratio keeps of the base pile: its area L*H (default), L or H")
+    p.add_argument("--jobs", type=int, default=None, metavar="N",
+                   help="cases run at a time, each serial (default: one per core)")
+    p.add_argument("--force", action="store_true", help="re-render case folders that exist")
+    p.add_argument("--retry", "--retry-failed", action="store_true", help="run cases whose earlier run failed again")
+    p.add_argument("--np", type=_ranks, default=1, metavar="N",
+                   help="MPI ranks per case (default 1); --jobs x --np never exceeds the cores")
+    p.add_argument("--slurm", action="store_true",
+                   help="render the cases, then submit one Slurm array task per case (see `foampile gather`)")
+    p.add_argument("--no-submit", action="store_true", help="with --slurm: write OUT_DIR/sweep.sbatch only")
+    p.add_argument("--partition", default=None, help="with --slurm: the Slurm partition")
+    p.add_argument("--time-limit", default="02:00:00", help="with --slurm: each task's time limit (default 02:00:00)")
+    p.add_argument("--dry-run", action="store_true", help="list the cases and their overrides, run nothing")
+    p.add_argument("out_dir", help="the sweep folder: one case folder per point, sweep.csv, sweep.json")
+
+    p = add("report", cmd_report, "write an HTML report (PNG figures beside it) of cases or sweeps")
+    p.add_argument("dirs", nargs="+", metavar="DIR", help="a case folder or a sweep folder (several are overlaid)")
+    p.add_argument("-o", "--output", required=True, metavar="REPORT_DIR", help="folder for index.html and the figures")
+    p.add_argument("--title", default=None, help="the report's title (default: from the cases)")
+    p.add_argument("--dead-zone-speed", type=float, default=None, metavar="M_PER_S",
+                   help="grains slower than this are outlined as the dead zone (default: each scene's rest.speed)")
+
+    p = add("sweep-task", cmd_sweep_task, "one Slurm array task of a sweep: run and post-process case INDEX")
+    p.add_argument("out_dir")
+    p.add_argument("index", type=int)
+    p.add_argument("--np", type=_ranks, default=1, metavar="N")
+    p.add_argument("--retry", action="store_true")
+
+    p = add("gather", cmd_gather, "gather a (Slurm) sweep's results into OUT_DIR/sweep.csv")
+    p.add_argument("out_dir")
+
     add("keys", cmd_keys, "list every scene key with its default, unit, range and meaning")
     return parser
 
 
+def _interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt  # a kill (SIGTERM) cleans up as Ctrl-C does: solvers stopped, nothing marked done
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    signal.signal(signal.SIGTERM, _interrupt)
     parser = build_parser()
     args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
     try:

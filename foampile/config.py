@@ -76,21 +76,59 @@ class Domain:
 class Grains:
     density: float = _f(2600.0, "grain material density (bulk, as the paper)", "kg/m^3", gt=0)
     friction_angle: float = _f(34.0, "internal friction angle phi", "deg", gt=0, lt=90)
-    diameter: float = _f(0.001, "mean grain diameter (sets the default slip length)", "m", gt=0)
+    diameter: float = _f(0.001, "mean grain diameter d (mu(I)'s d; sets the default slip length)", "m", gt=0)
 
 
-RheologyModel = Literal["MohrCoulombVonMises"]
+RheologyModel = Literal["MohrCoulombVonMises", "muI"]
+Regularisation = Literal["paper", "cap", "exponential"]
+MuIPreset = Literal["glass_beads", "lagree2011"]
+
+# (mu_s, mu_2, I0) of the mu(I) presets: glass beads (Jop, Forterre & Pouliquen 2006) and the
+# values Lagree, Staron & Popinet (2011) fitted to their contact-dynamics columns.
+MU_I_PRESETS: dict[str, tuple[float, float, float]] = {
+    "glass_beads": (math.tan(math.radians(20.9)), math.tan(math.radians(32.76)), 0.279),
+    "lagree2011": (0.32, 0.60, 0.4),  # their mu_s = 0.32, delta mu = 0.28
+}
 
 
 @dataclass(frozen=True)
 class Rheology:
-    """eta = alpha + max(p, pressure_floor) sin(phi) / (2 sqrt(beta + I2)), nu <= viscosity_cap."""
+    """The grains' viscosity eta = mu p / gamma_dot, regularised; docs/rheology.md.
 
-    model: RheologyModel = _f("MohrCoulombVonMises", "viscosity law of the grains")
-    alpha: float = _f(1.0, "viscosity floor alpha (the paper's Eq. 5)", "Pa s", ge=0)
-    beta: float = _f(0.075, "strain-rate regularisation beta (the paper's Eq. 5)", "1/s^2", gt=0)
+    mu is sin(phi) for MohrCoulombVonMises (the paper's law) and mu(I) for muI. The
+    regularisation keeps eta finite at rest: paper, eta = alpha + mu p / sqrt(gamma_dot^2 + 4 beta)
+    (its Eq. 5); cap, eta = mu p / gamma_dot bounded only by viscosity_cap; exponential,
+    eta = mu p (1 - exp(-gamma_dot / strain_rate_scale)) / gamma_dot. In all, p is
+    max(p, pressure_floor) and nu = eta / rho <= viscosity_cap.
+    """
+
+    model: RheologyModel = _f(
+        "MohrCoulombVonMises", "viscosity law: MohrCoulombVonMises (mu = sin phi, the paper) or muI (mu(I))"
+    )
+    regularisation: Regularisation = _f(
+        "paper", "how eta stays finite at rest: paper (alpha, beta), cap (viscosity_cap only) or exponential"
+    )
+    alpha: float = _f(1.0, "viscosity floor alpha (the paper's Eq. 5; regularisation paper)", "Pa s", ge=0)
+    beta: float = _f(
+        0.075, "strain-rate regularisation beta (the paper's Eq. 5; regularisation paper)", "1/s^2", gt=0
+    )
+    strain_rate_scale: float = _f(
+        0.5, "gamma_0 of regularisation exponential: eta at rest is mu p / gamma_0", "1/s", gt=0
+    )
     viscosity_cap: float = _f(2.0, "cap on the grains' kinematic viscosity", "m^2/s", gt=0)
-    pressure_floor: float = _f(0.0, "pressure floor in the yield stress", "Pa", ge=0)
+    pressure_floor: float = _f(0.0, "pressure floor in the yield stress (and in mu(I)'s I)", "Pa", ge=0)
+    mu_i_preset: MuIPreset = _f(
+        "glass_beads", "muI parameters: glass_beads (Jop et al. 2006) or lagree2011 (Lagree et al. 2011)"
+    )
+    mu_s: float | str = _f(AUTO, 'muI static friction coefficient mu_s, or "auto" (from mu_i_preset)', "", ge=0)
+    mu_2: float | str = _f(AUTO, 'muI limiting friction coefficient mu_2, or "auto" (from mu_i_preset)', "", gt=0)
+    i0: float | str = _f(AUTO, 'muI inertial number scale I0, or "auto" (from mu_i_preset)', "", gt=0)
+
+    def mu_i_coefficients(self) -> tuple[float, float, float]:
+        """(mu_s, mu_2, I0): the preset's, with any number given in the scene taking precedence."""
+        preset = MU_I_PRESETS[self.mu_i_preset]
+        given = (self.mu_s, self.mu_2, self.i0)
+        return tuple(p if v == AUTO else float(v) for v, p in zip(given, preset, strict=True))  # type: ignore[return-value]
 
 
 @dataclass(frozen=True)
@@ -101,7 +139,8 @@ class Air:
 
 @dataclass(frozen=True)
 class Interface:
-    surface_tension: float = _f(2e-5, "grain-air surface tension (the paper's stabiliser)", "N/m", ge=0)
+    # The paper's 2e-5 N/m (kept in its presets) changes nothing measurable here: 0 is the default.
+    surface_tension: float = _f(0.0, "grain-air surface tension (the paper's stabiliser: 2e-5)", "N/m", ge=0)
     compression: float = _f(1.0, "VOF interface compression cAlpha", "", ge=0, le=4)
 
 
@@ -132,6 +171,9 @@ class Numerics:
     write_interval: float = _f(0.05, "simulated time between written fields", "s", gt=0)
     end_time: float = _f(2.0, "end-time cap if the grains never come to rest", "s", gt=0)
     min_cells_across_pile: int = _f(4, "fewest cells across the pile's shorter side", "", ge=2, le=1000)
+    volume_tolerance: float = _f(
+        0.01, "a run whose grain volume drifts further than this fraction is stopped", "", gt=0, le=1
+    )
 
 
 @dataclass(frozen=True)
@@ -151,6 +193,22 @@ class Post:
 
 
 @dataclass(frozen=True)
+class Experiment:
+    """A measured deposit to compare the run with: a profile (CSV) and/or its runout and height.
+
+    The CSV format is in docs/reports.md (columns x_m,h_m in metres, an optional
+    ``# citation: ...`` line). Any measurement needs a citation, here or in the CSV.
+    """
+
+    profile: str = _f("", "CSV of the measured deposit h(x) (x_m,h_m; docs/reports.md), relative to the scene file")
+    citation: str = _f("", "where the measurement comes from (overrides the CSV's # citation line)")
+    runout: float | str = _f(AUTO, 'measured runout l_inf, or "auto" (from the profile, if one is given)', "m", gt=0)
+    final_height: float | str = _f(
+        AUTO, 'measured final height h_inf, or "auto" (from the profile, if one is given)', "m", gt=0
+    )
+
+
+@dataclass(frozen=True)
 class Scene:
     name: str = _f("scene", "a short name (letters, digits, _ . -)")
     description: str = _f("", "free text, kept in the case")
@@ -164,6 +222,7 @@ class Scene:
     numerics: Numerics = field(default_factory=Numerics)
     rest: Rest = field(default_factory=Rest)
     post: Post = field(default_factory=Post)
+    experiment: Experiment = field(default_factory=Experiment)
 
 
 GRAVITY = 9.81  # m/s^2
@@ -227,10 +286,13 @@ def _build(cls: type, data: Mapping[str, Any], prefix: str) -> Any:
     fields = {f.name: f for f in dataclasses.fields(cls)}
     unknown = [k for k in data if k not in fields]
     if unknown:
-        key = unknown[0]
+        key = str(unknown[0])
         close = difflib.get_close_matches(key, list(fields), n=1)
         hint = f" (did you mean {prefix}{close[0]}?)" if close else f" (known: {', '.join(fields)})"
-        raise ConfigError(f"unknown key {prefix}{key}{hint}")
+        # A key that is not a plain word is quoted, so that no newline or control character
+        # reaches the one-line message.
+        shown = key if key.isidentifier() else repr(key)
+        raise ConfigError(f"unknown key {prefix}{shown}{hint}")
     values = {}
     for name, f in fields.items():
         if name not in data:
@@ -243,6 +305,14 @@ def _build(cls: type, data: Mapping[str, Any], prefix: str) -> Any:
         else:
             values[name] = _coerce(key, data[name], tp, f.metadata)
     return cls(**values)
+
+
+def _check_rheology(rheology: Rheology) -> None:
+    mu_s, mu_2, _ = rheology.mu_i_coefficients()
+    if mu_2 <= mu_s:
+        raise ConfigError(
+            f"rheology.mu_2 = {mu_2:g} must exceed rheology.mu_s = {mu_s:g}: mu(I) grows from mu_s to mu_2"
+        )
 
 
 def _check_scene(scene: Scene) -> None:
@@ -270,6 +340,7 @@ def _check_scene(scene: Scene) -> None:
             f"shorter side ({shorter:g} m): allowed <= {shorter / needed:g} m "
             f"(numerics.min_cells_across_pile = {needed})"
         )
+    _check_rheology(scene.rheology)
 
 
 def scene_from_dict(data: Mapping[str, Any]) -> Scene:
@@ -340,11 +411,33 @@ def read_toml(path: Path) -> dict[str, Any]:
 def load_scene(
     path: Path | None = None, *, preset: str | None = None, overrides: list[str] | None = None
 ) -> Scene:
-    """Read a scene file or a preset, apply ``--set`` overrides, validate."""
+    """Read a scene file or a preset, apply ``--set`` overrides, validate.
+
+    Relative file paths in the scene (``experiment.profile``) are made absolute: a path from the
+    file against the file's folder, a path from an override against the working directory (where
+    the user typed it), so that the case keeps pointing at the same file wherever it runs.
+    """
     if (path is None) == (preset is None):
         raise ConfigError("give either a scene file or --preset NAME")
-    data = read_toml(preset_path(preset) if preset is not None else Path(path))  # type: ignore[arg-type]
-    return scene_from_dict(apply_overrides(data, overrides or []))
+    source = preset_path(preset) if preset is not None else Path(path)  # type: ignore[arg-type]
+    data = _absolute_paths(read_toml(source), source.resolve().parent)
+    scene = scene_from_dict(_absolute_paths(apply_overrides(data, overrides or []), Path.cwd()))
+    from .experiments import check_experiment  # here: experiments builds on this module
+
+    check_experiment(scene)
+    return scene
+
+
+# Scene keys that hold a file path.
+PATH_KEYS = (("experiment", "profile"),)
+
+
+def _absolute_paths(data: dict[str, Any], base: Path) -> dict[str, Any]:
+    for table, key in PATH_KEYS:
+        section = data.get(table)
+        if isinstance(section, dict) and isinstance(section.get(key), str) and section[key]:
+            section[key] = str((base / Path(section[key]).expanduser()).resolve())
+    return data
 
 
 def describe_keys() -> list[tuple[str, str, str, str]]:

@@ -9,17 +9,16 @@ import math
 from dataclasses import dataclass
 
 from .config import AUTO, GRAVITY, Pile, Scene
+from .experiments import glass_bead_runout
 
 
 def estimate_runout(pile: Pile) -> float:
-    """Final runout l_inf [m] from the 2D laws for glass beads (Lajeunesse et al. 2005, Lube et al. 2005).
+    """Final runout l_inf [m] from the 2D glass-bead laws (experiments.glass_bead_runout).
 
-    (l_inf - L)/L ~ 1.2 a below a ~ 4 and ~ 1.9 a^(2/3) above; taking the smaller of the two joins
-    the branches continuously. Glass beads are less frictional than grit, so this over-estimates
-    grit's runout: the safe side for sizing a domain.
+    Glass beads are less frictional than grit, so this over-estimates grit's runout: the safe side
+    for sizing a domain.
     """
-    a = pile.aspect_ratio
-    return pile.length * (1.0 + min(1.2 * a, 1.9 * a ** (2.0 / 3.0)))
+    return pile.length * (1.0 + float(glass_bead_runout(pile.aspect_ratio)))
 
 
 def time_scale(pile: Pile) -> float:
@@ -108,12 +107,3 @@ def resolve(scene: Scene) -> Resolved:
             VISCOUS_STEP_NUMBER * min(mesh.dx, mesh.dy) ** 2 / scene.rheology.viscosity_cap,
         ),
     )
-
-
-def partial_slip_fraction(slip_length: float, wall_distance: float) -> float:
-    """OpenFOAM partialSlip's valueFraction f giving the Navier condition u_w = b du/dn.
-
-    partialSlip sets u_w = (1 - f) u_c, with u_c the velocity at the cell centre a distance d from
-    the wall; u_w = b (u_c - u_w) / d then gives f = d / (b + d).
-    """
-    return wall_distance / (slip_length + wall_distance)

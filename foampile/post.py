@@ -19,6 +19,7 @@ from typing import Any, Callable
 import numpy as np
 
 from .case import ALPHA_FIELD, read_case_scene
+from .case import written_times as case_written_times
 from .config import Scene, scene_to_dict
 from .domain import Mesh, mesh_for, resolve
 from .errors import FoampileError
@@ -40,17 +41,8 @@ class Profiles:
 
 
 def written_times(case_dir: Path) -> list[str]:
-    """The written time folders (of processor0 for a decomposed case), in time order, as named."""
-    root = case_dir / "processor0" if (case_dir / "processor0").is_dir() else case_dir
-    names = []
-    for entry in root.iterdir():
-        try:
-            float(entry.name)
-        except ValueError:
-            continue
-        if (entry / ALPHA_FIELD).is_file():
-            names.append(entry.name)
-    return sorted(names, key=float)
+    """The written times that hold the phase field (of processor0 for a decomposed case), in order."""
+    return case_written_times(case_dir, ALPHA_FIELD)
 
 
 def _read_alpha(case_dir: Path, time_name: str) -> np.ndarray:
@@ -207,6 +199,9 @@ def post_process(case_dir: Path, report: Callable[[str], None] = print) -> dict[
     if history:
         _write_atomically(out / "history.csv", lambda p: _write_history_csv(p, history))
     _write_atomically(out / "final_profile.png", lambda p: plot_final_profile(p, scene, profiles, summary))
+    from .export import VTK_DIR, export_vtk  # fields and free surface for ParaView (meshio)
+
+    export_vtk(case_dir, scene, written_times(case_dir), out / VTK_DIR)
     _write_atomically(out / "summary.json", lambda p: p.write_text(json.dumps(summary, indent=2) + "\n"))
     report(
         f"post: runout {summary['runout_m'] * 100:.1f} cm, final height {summary['final_height_m'] * 100:.1f} cm,"

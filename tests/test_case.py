@@ -18,7 +18,7 @@ LIBRARY = Path("/cache/lib/libfoampile.so")
 EXPECTED_FILES = {
     "0/U", "0/p_rgh", "0/alpha.grains", "constant/transportProperties", "constant/g", "constant/hRef",
     "constant/turbulenceProperties", "system/controlDict", "system/fvSchemes", "system/fvSolution",
-    "system/blockMeshDict", "system/setFieldsDict", "Allrun", "case.foam", "scene.json", "scene.toml",
+    "system/blockMeshDict", "system/setFieldsDict", "system/decomposeParDict", "Allrun", "case.foam", "scene.json", "scene.toml",
 }
 
 
@@ -54,9 +54,8 @@ def test_walls_follow_the_scene() -> None:
     back = re.search(r"back\s*\{([^}]*)\}", u).group(1)
     floor = re.search(r"floor\s*\{([^}]*)\}", u).group(1)
     assert "noSlip" in back
-    assert "partialSlip" in floor
-    # b = 2 mm, d = dy/2 = 2.5 mm -> f = d/(b + d)
-    assert float(entry(floor, "valueFraction").split()[-1]) == pytest.approx(0.0025 / 0.0045)
+    assert "navierSlip" in floor
+    assert float(entry(floor, "slipLength")) == pytest.approx(0.002)  # the preset's b = 2 mm
     assert "pRefPoint" in files["system/fvSolution"]
     assert "totalPressure" not in files["0/p_rgh"]
     open_top = render_case(load_scene(preset="case-i"), LIBRARY)

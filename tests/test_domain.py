@@ -7,7 +7,7 @@ import math
 import pytest
 
 from foampile.config import load_scene
-from foampile.domain import estimate_runout, mesh_for, partial_slip_fraction, resolve
+from foampile.domain import estimate_runout, mesh_for, resolve
 
 
 def test_runout_estimate_follows_the_glass_bead_laws() -> None:
@@ -44,12 +44,3 @@ def test_auto_values() -> None:
     assert resolved.rest_speed == pytest.approx(0.05 * math.sqrt(9.81 * 0.1))
     assert resolved.runout_threshold == pytest.approx(0.001)
     assert resolved.max_time_step == pytest.approx(80 * 0.005**2 / 2.0)
-
-
-def test_partial_slip_fraction_gives_navier_slip() -> None:
-    b, d = 0.002, 0.0025
-    f = partial_slip_fraction(b, d)
-    u_cell = 1.0
-    u_wall = (1 - f) * u_cell  # what OpenFOAM's partialSlip imposes
-    assert u_wall == pytest.approx(b * (u_cell - u_wall) / d)  # Navier: u_w = b du/dn
-    assert partial_slip_fraction(1e-9, d) == pytest.approx(1.0)  # no slip in the limit b -> 0

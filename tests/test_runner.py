@@ -9,9 +9,8 @@ import pytest
 
 from foampile.case import write_case
 from foampile.config import load_scene
-from foampile.errors import FoampileError
 from foampile.openfoam import openfoam_env
-from foampile.runner import Progress, run_case
+from foampile.runner import Progress, RunFailed, read_run_record, run_case
 
 TINY = ["numerics.cell_size=0.01", "numerics.end_time=0.02", "numerics.write_interval=0.01"]
 
@@ -42,24 +41,63 @@ def test_allrun_runs_the_case_with_plain_openfoam(tmp_path: Path, library: Path)
 
 
 @pytest.mark.openfoam
-def test_a_failing_tool_says_so_with_the_end_of_its_log(tmp_path: Path, library: Path) -> None:
+def test_a_crash_is_recorded_with_the_end_of_its_log(tmp_path: Path, library: Path) -> None:
     case = write_case(load_scene(preset="case-i", overrides=TINY), tmp_path / "c", library)
     transport = case / "constant" / "transportProperties"
     transport.write_text(transport.read_text().replace("frictionAngle   34", "frictionAngle   95"))
-    with pytest.raises(FoampileError) as error:
+    with pytest.raises(RunFailed) as error:
         run_case(case, report=lambda m: None)
-    message = str(error.value)
-    assert message.startswith("interFoam failed (exit code")
-    assert "frictionAngle 95 deg is outside (0, 90) deg" in message  # the library's own check, from the log
-    assert not (case / "run.json").exists(), "a failed run must not count as run"
+    record = error.value.record
+    assert record.status == "crashed" and not record.ok
+    assert "frictionAngle" in record.log_tail and "95" in record.log_tail  # the library's own check
+    assert read_run_record(case) == record
+    # Not run again by accident: the failure is reported again until --retry.
+    with pytest.raises(RunFailed):
+        run_case(case, report=lambda m: None)
+
+
+@pytest.mark.openfoam
+def test_a_run_capped_before_rest_is_creeping_and_retry_continues_it(tmp_path: Path, library: Path) -> None:
+    case = write_case(load_scene(preset="case-i", overrides=TINY), tmp_path / "c", library)
+    with pytest.raises(RunFailed) as error:
+        run_case(case, report=lambda m: None)
+    assert error.value.record.status == "creeping"
+    assert "not at rest by the end-time cap t = 0.02 s" in str(error.value)
+    control = case / "system" / "controlDict"
+    control.write_text(control.read_text().replace("endTime         0.02;", "endTime         0.04;"))
+    messages: list[str] = []
+    with pytest.raises(RunFailed) as again:
+        run_case(case, retry=True, report=messages.append)
+    assert "interFoam: continuing from t = 0.02 s" in messages
+    assert again.value.record.simulated_time_s == pytest.approx(0.04)
 
 
 @pytest.mark.openfoam
 def test_a_finished_run_is_not_repeated(tmp_path: Path, library: Path) -> None:
-    case = write_case(load_scene(preset="case-i", overrides=TINY), tmp_path / "c", library)
+    scene = load_scene(preset="case-i", overrides=["numerics.cell_size=0.01"])
+    case = write_case(scene, tmp_path / "c", library)
     first = run_case(case, report=lambda m: None)
-    assert first.status == "end_time"
+    assert first.ok
     messages: list[str] = []
     second = run_case(case, report=messages.append)
     assert second == first
     assert "already run" in messages[0]
+
+
+@pytest.mark.openfoam
+def test_a_time_folder_cut_short_by_a_kill_is_set_aside(tmp_path: Path, library: Path) -> None:
+    case = write_case(load_scene(preset="case-i", overrides=TINY), tmp_path / "c", library)
+    with pytest.raises(RunFailed):  # creeping: stopped by the 0.02 s cap
+        run_case(case, report=lambda m: None)
+    latest = case / "0.02"
+    (latest / "p_rgh").unlink()  # as a kill in the middle of writing leaves it
+    u = latest / "U"
+    u.write_text(u.read_text()[:200])
+    (case / "run.json").unlink()
+    messages: list[str] = []
+    with pytest.raises(RunFailed):
+        run_case(case, report=messages.append)
+    assert "t = 0.02 s was written only in part (an interrupted run): set aside as 0.02.incomplete" in messages
+    assert "interFoam: continuing from t = 0.01 s" in messages
+    assert (case / "0.02.incomplete" / "U").is_file()
+    assert (case / "0.02" / "p_rgh").is_file(), "the rerun wrote t = 0.02 s again, whole"

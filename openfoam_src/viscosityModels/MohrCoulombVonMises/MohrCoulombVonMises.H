@@ -6,20 +6,19 @@ Class
 
 Description
     Pressure- and strain-rate-dependent viscosity of a granular phase: the
-    von Mises plasticity potential with a Mohr-Coulomb yield surface,
-    regularised as in the seed paper (its Eqs. 1, 2 and 5, with p where the
-    paper's Eq. 5 misprints rho):
+    von Mises plasticity potential with a Mohr-Coulomb yield surface, as in
+    the seed paper (its Eqs. 1, 2 and 5, with p where the paper's Eq. 5
+    misprints rho). Its friction coefficient is constant,
+
+        mu = sin(phi),     eta = p sin(phi) / (2 sqrt(I2)) = mu p / gammaDot
+
+    and with the paper's regularisation (the default)
 
         eta = alpha + p sin(phi) / (2 sqrt(beta + I2))
         I2  = 0.5 (u_x^2 + v_y^2) + 0.25 (u_y + v_x)^2 = strainRate()^2 / 4
 
-    p is the full pressure (p_rgh + rho g h, Pa), floored at pMin because the
-    yield stress of a granular medium vanishes, and must not turn negative,
-    where the pressure does. The kinematic viscosity eta/rho is capped at
-    nuMax, which bounds the stiffness of the momentum equation.
-
-    The density is the phase's own "rho" entry, so the law is written once
-    in terms of the dynamic viscosity, as the paper states it.
+    The regularisations, the pressure floor pMin and the cap nuMax are those
+    of granularViscosity.
 
 Usage
     In constant/transportProperties, in the grains' phase dictionary:
@@ -31,8 +30,10 @@ Usage
         MohrCoulombVonMisesCoeffs
         {
             frictionAngle   34;     // [deg]
-            alpha           1;      // [Pa s]   viscosity floor
-            beta            0.075;  // [1/s^2]  strain-rate regularisation
+            regularisation  paper;  // paper | cap | exponential (optional)
+            alpha           1;      // [Pa s]   paper: viscosity floor
+            beta            0.075;  // [1/s^2]  paper: strain-rate regularisation
+            gammaDot0       0.5;    // [1/s]    exponential: strain-rate scale
             pMin            0;      // [Pa]     pressure floor
             nuMax           2;      // [m^2/s]  kinematic viscosity cap
             p               p;      // name of the pressure field (optional)
@@ -48,9 +49,7 @@ SourceFiles
 #ifndef MohrCoulombVonMises_H
 #define MohrCoulombVonMises_H
 
-#include "viscosityModel.H"
-#include "dimensionedScalar.H"
-#include "volFields.H"
+#include "granularViscosity.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -65,46 +64,27 @@ namespace viscosityModels
 
 class MohrCoulombVonMises
 :
-    public viscosityModel
+    public granularViscosity
 {
     // Private data
-
-        dictionary MohrCoulombVonMisesCoeffs_;
 
         //- Internal friction angle [deg]
         scalar frictionAngle_;
 
-        //- Viscosity floor [Pa s]
-        dimensionedScalar alpha_;
 
-        //- Regularisation of the strain-rate invariant [1/s^2]
-        dimensionedScalar beta_;
+protected:
 
-        //- Pressure floor [Pa]
-        dimensionedScalar pMin_;
+    // Protected Member Functions
 
-        //- Kinematic viscosity cap [m^2/s]
-        dimensionedScalar nuMax_;
+        //- Read the friction angle
+        virtual void readFrictionCoeffs();
 
-        //- Density of the phase [kg/m^3], read from the phase dictionary
-        dimensionedScalar rho_;
-
-        //- Name of the pressure field
-        word pName_;
-
-        volScalarField nu_;
-
-
-    // Private Member Functions
-
-        //- Read every coefficient (used by the constructor and by read())
-        void readCoeffs();
-
-        //- The pressure the law uses, floored at pMin
-        tmp<volScalarField> pressure() const;
-
-        //- Calculate and return the laminar viscosity
-        tmp<volScalarField> calcNu() const;
+        //- sin(phi), whatever the shear rate and pressure
+        virtual tmp<volScalarField> frictionCoefficient
+        (
+            const volScalarField& gammaDot,
+            const volScalarField& p
+        ) const;
 
 
 public:
@@ -127,30 +107,6 @@ public:
 
     //- Destructor
     virtual ~MohrCoulombVonMises() = default;
-
-
-    // Member Functions
-
-        //- Return the laminar viscosity
-        virtual tmp<volScalarField> nu() const
-        {
-            return nu_;
-        }
-
-        //- Return the laminar viscosity for patch
-        virtual tmp<scalarField> nu(const label patchi) const
-        {
-            return nu_.boundaryField()[patchi];
-        }
-
-        //- Correct the laminar viscosity
-        virtual void correct()
-        {
-            nu_ = calcNu();
-        }
-
-        //- Re-read the coefficients (runTimeModifiable)
-        virtual bool read(const dictionary& viscosityProperties);
 };
 
 

@@ -1,0 +1,79 @@
+"""Benchmark 2: what our viscosity law costs, against stock Newtonian interFoam on the same problem.
+
+    python benchmarks/viscosity_cost.py [--steps 200] [--repeats 3]
+
+Case I at its default mesh is run to t = 0.15 s (the pile in full collapse); from that state the
+same number of fixed time steps is taken three ways: with the MohrCoulombVonMises law, with
+Newtonian grains as viscous as the law's median over the grains at that moment, and with
+Newtonian grains as thin as water. Same mesh, schemes, solvers and function objects. Printed:
+median time per cell-step and the linear-solver iterations per solve of each field (where the time
+goes), appended to results/viscosity_cost.csv.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import statistics
+import tempfile
+from pathlib import Path
+
+import numpy as np
+from foampile.runner import cell_count
+from _common import append, fixed_steps, foam, render, set_entries, solver_iterations
+
+START = "0.15"
+
+
+def grain_viscosity_median(case: Path) -> float:
+    from fluidfoam import readscalar
+
+    nu = np.asarray(readscalar(str(case), START, "nu1", verbose=False))
+    alpha = np.asarray(readscalar(str(case), START, "alpha.grains", verbose=False))
+    return float(np.median(nu[alpha > 0.5]))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=200)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--delta-t", type=float, default=5e-4)
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        base = render(Path(tmp) / "base", "case-i", [f"numerics.end_time={START}", f"numerics.write_interval={START}"])
+        for tool in ("blockMesh", "setFields", "interFoam"):
+            foam(base, tool)
+        median_nu = grain_viscosity_median(base)
+        variants = {
+            "MohrCoulombVonMises": None,
+            f"Newtonian nu={median_nu:.3g} (median of the law)": median_nu,
+            "Newtonian nu=1e-06 (water)": 1e-6,
+        }
+        cells = cell_count(base)
+        rows = []
+        for label, nu in variants.items():
+            walls, iterations = [], {}
+            for repeat in range(args.repeats):
+                case = Path(tmp) / f"v{len(rows)}-{repeat}"
+                shutil.copytree(base, case, ignore=shutil.ignore_patterns("postProcessing", "log.*"))
+                fixed_steps(case, args.steps, args.delta_t)
+                set_entries(case, "system/controlDict", {"startFrom": "startTime", "startTime": START,
+                                                         "endTime": repr(float(START) + args.steps * args.delta_t)})
+                if nu is not None:
+                    set_entries(case, "constant/transportProperties",
+                                {"grains.transportModel": "Newtonian", "grains.nu": repr(nu)})
+                walls.append(foam(case, "interFoam"))
+                iterations = solver_iterations(case / "log.interFoam")
+            per_cell_step = statistics.median(walls) / (cells * args.steps)
+            row = {"variant": label, "cells": cells, "steps": args.steps, "median_wall_s": round(statistics.median(walls), 3),
+                   "us_per_cell_step": round(per_cell_step * 1e6, 3),
+                   "iterations": " ".join(f"{k}:{v:.1f}" for k, v in sorted(iterations.items()))}
+            rows.append(row)
+            print(row, flush=True)
+    law, viscous, water = (r["us_per_cell_step"] for r in rows)
+    print(f"law / equally viscous Newtonian = {law / viscous:.2f}; law / water-like Newtonian = {law / water:.2f}")
+    print("appended to", append("viscosity_cost", rows))
+
+
+if __name__ == "__main__":
+    main()

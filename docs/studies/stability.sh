@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The stability maps of docs/speed-accuracy.md: Case I swept over the regularisation, alpha, the
+# cell size, the maximum Courant number and the time-step cap; each run classified by the runner.
+# Writes docs/studies/stability/<map>.csv and .png; cases in ${STUDY_WORK:-/tmp/foampile-studies}.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+work="${STUDY_WORK:-/tmp/foampile-studies}/stability"
+mkdir -p "$here/stability"
+map() {
+    local name="$1" x="$2" y="$3" facet="$4" title="$5"; shift 5
+    rm -rf "$work/$name"
+    foampile sweep --preset case-i "$@" "$work/$name" || true  # failed cases are the point of a map
+    cp "$work/$name/sweep.csv" "$here/stability/$name.csv"
+    python "$here/stability_map.py" "$here/stability/$name.csv" "$x" "$y" --facet "$facet" \
+        --title "$title" -o "$here/stability/$name.png"
+}
+names="${*:-beta-courant alpha-cells}"
+for name in $names; do
+    case "$name" in
+        beta-courant) map "$name" numerics.max_courant rheology.beta numerics.max_time_step \
+            "MohrCoulombVonMises, 5 mm: beta x max Courant x step cap" \
+            --vary rheology.beta=0.0075,0.075,0.75 --vary numerics.max_courant=0.25,0.5,1,2 \
+            --vary 'numerics.max_time_step="auto",0.004' ;;
+        alpha-cells) map "$name" numerics.max_courant rheology.alpha numerics.cell_size \
+            "MohrCoulombVonMises: alpha x max Courant x cell size" \
+            --vary rheology.alpha=0,1,10 --vary numerics.max_courant=0.5,2 --vary numerics.cell_size=0.005,0.0033 ;;
+        *) echo "unknown map $name (rheology maps: see docs/rheology.md)" >&2; exit 2 ;;
+    esac
+done

@@ -1,0 +1,131 @@
+/*---------------------------------------------------------------------------*\
+    foampile: granular column collapse with OpenFOAM
+\*---------------------------------------------------------------------------*/
+
+#include "navierSlipFvPatchVectorField.H"
+#include "addToRunTimeSelectionTable.H"
+#include "volFields.H"
+
+// * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
+
+void Foam::navierSlipFvPatchVectorField::setValueFraction()
+{
+    valueFraction() = 1.0/(1.0 + slipLength_*patch().deltaCoeffs());
+}
+
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+Foam::navierSlipFvPatchVectorField::navierSlipFvPatchVectorField
+(
+    const fvPatch& p,
+    const DimensionedField<vector, volMesh>& iF
+)
+:
+    partialSlipFvPatchVectorField(p, iF),
+    slipLength_(0)
+{
+    refValue() = Zero;
+}
+
+
+Foam::navierSlipFvPatchVectorField::navierSlipFvPatchVectorField
+(
+    const fvPatch& p,
+    const DimensionedField<vector, volMesh>& iF,
+    const dictionary& dict
+)
+:
+    // Not partialSlip's dictionary constructor: it requires valueFraction,
+    // which is ours to compute.
+    partialSlipFvPatchVectorField(p, iF),
+    slipLength_(dict.get<scalar>("slipLength"))
+{
+    patchType() = dict.lookupOrDefault<word>("patchType", word::null);
+
+    if (slipLength_ < 0)
+    {
+        FatalIOErrorInFunction(dict)
+            << "slipLength " << slipLength_ << " on patch " << p.name()
+            << " of field " << internalField().name()
+            << " is negative: allowed >= 0 m" << exit(FatalIOError);
+    }
+
+    // The wall is at rest: the no-slip part of partialSlip is u = 0.
+    refValue() = Zero;
+    setValueFraction();
+    evaluate();
+}
+
+
+Foam::navierSlipFvPatchVectorField::navierSlipFvPatchVectorField
+(
+    const navierSlipFvPatchVectorField& ptf,
+    const fvPatch& p,
+    const DimensionedField<vector, volMesh>& iF,
+    const fvPatchFieldMapper& mapper
+)
+:
+    partialSlipFvPatchVectorField(ptf, p, iF, mapper),
+    slipLength_(ptf.slipLength_)
+{}
+
+
+Foam::navierSlipFvPatchVectorField::navierSlipFvPatchVectorField
+(
+    const navierSlipFvPatchVectorField& ptf
+)
+:
+    partialSlipFvPatchVectorField(ptf),
+    slipLength_(ptf.slipLength_)
+{}
+
+
+Foam::navierSlipFvPatchVectorField::navierSlipFvPatchVectorField
+(
+    const navierSlipFvPatchVectorField& ptf,
+    const DimensionedField<vector, volMesh>& iF
+)
+:
+    partialSlipFvPatchVectorField(ptf, iF),
+    slipLength_(ptf.slipLength_)
+{}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+void Foam::navierSlipFvPatchVectorField::updateCoeffs()
+{
+    if (updated())
+    {
+        return;
+    }
+
+    // Recomputed every time: cheap, and right if the mesh moves.
+    setValueFraction();
+
+    partialSlipFvPatchVectorField::updateCoeffs();
+}
+
+
+void Foam::navierSlipFvPatchVectorField::write(Ostream& os) const
+{
+    fvPatchVectorField::write(os);
+    os.writeEntry("slipLength", slipLength_);
+    // Not needed to restart, but readers (ParaView, fluidfoam) show it.
+    writeEntry("value", os);
+}
+
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+namespace Foam
+{
+    makePatchTypeField
+    (
+        fvPatchVectorField,
+        navierSlipFvPatchVectorField
+    );
+}
+
+// ************************************************************************* //
