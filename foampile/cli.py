@@ -116,12 +116,11 @@ def _numbers(text: str) -> list[float]:
 def cmd_study(args: argparse.Namespace) -> int:
     from .study import run_study, settings_grid
 
-    base = _load(args)
-    run_study(
-        base, args.set, settings_grid(args.cell_sizes, args.max_courant), Path(args.out_dir),
-        preset=args.preset, config=Path(args.config) if args.config else None, tolerance=args.tolerance,
-        report=say,
-    )
+    from .sweep import Base
+
+    base = Base(Path(args.config) if args.config else None, args.preset, tuple(args.set))
+    run_study(base, settings_grid(args.cell_sizes, args.max_courant), Path(args.out_dir),
+              tolerance=args.tolerance, report=say)
     return 0
 
 

@@ -18,6 +18,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from .atomic import write_atomically, write_json
 from .case import ALPHA_FIELD, read_case_scene
 from .case import written_times as case_written_times
 from .config import Scene, scene_to_dict
@@ -137,13 +138,6 @@ def summarise(case_dir: Path, scene: Scene, profiles: Profiles, history: dict[st
     return summary
 
 
-def _write_atomically(path: Path, write: Callable[[Path], None]) -> None:
-    """Write through a temporary file and rename, so a crash never leaves half a result."""
-    partial = path.with_name(f".{path.name}.partial")
-    write(partial)
-    os.replace(partial, path)
-
-
 def _write_profiles_csv(path: Path, profiles: Profiles) -> None:
     with open(path, "w", newline="") as stream:
         writer = csv.writer(stream)
@@ -195,14 +189,14 @@ def post_process(case_dir: Path, report: Callable[[str], None] = print) -> dict[
     summary = summarise(case_dir, scene, profiles, history)
     out = case_dir / POST_DIR
     out.mkdir(exist_ok=True)
-    _write_atomically(out / "profiles.csv", lambda p: _write_profiles_csv(p, profiles))
+    write_atomically(out / "profiles.csv", lambda p: _write_profiles_csv(p, profiles))
     if history:
-        _write_atomically(out / "history.csv", lambda p: _write_history_csv(p, history))
-    _write_atomically(out / "final_profile.png", lambda p: plot_final_profile(p, scene, profiles, summary))
+        write_atomically(out / "history.csv", lambda p: _write_history_csv(p, history))
+    write_atomically(out / "final_profile.png", lambda p: plot_final_profile(p, scene, profiles, summary))
     from .export import VTK_DIR, export_vtk  # fields and free surface for ParaView (meshio)
 
     export_vtk(case_dir, scene, written_times(case_dir), out / VTK_DIR)
-    _write_atomically(out / "summary.json", lambda p: p.write_text(json.dumps(summary, indent=2) + "\n"))
+    write_json(out / "summary.json", summary)
     report(
         f"post: runout {summary['runout_m'] * 100:.1f} cm, final height {summary['final_height_m'] * 100:.1f} cm,"
         f" t = {summary['t_final_s']:g} s, {'at rest' if summary['at_rest'] else 'NOT at rest'},"

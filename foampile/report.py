@@ -21,6 +21,7 @@ import csv
 import datetime
 import json
 import math
+import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Sequence
@@ -813,6 +814,7 @@ def write_report(
                           "the pile's initial potential energy rho g L H^2 / 2 (per metre of depth). The front is the "
                           "farthest cell in the grains (alpha > 0.5) at every time step, from post/history.csv; it runs "
                           "ahead of the runout, which counts only a deposit thicker than the runout threshold."))
+    figures += _study_figures([Path(d) for d in dirs], out_dir)
     for r in runs:
         file, times, threshold = plot_snapshots(out_dir / f"snapshots_{_safe_file_name(r.name)}.png", r, dead_zone_speed)
         figures.append(Figure(file, f"Snapshots: {r.label}",
@@ -839,6 +841,30 @@ def write_report(
     index = out_dir / INDEX
     index.write_text(html)
     return index
+
+
+def _study_figures(dirs: Sequence[Path], out_dir: Path) -> list[Figure]:
+    """The speed-against-accuracy chart of each `foampile study` folder among ``dirs``."""
+    from .study import STUDY_JSON, STUDY_PNG
+
+    figures = []
+    for d in dirs:
+        if not (d / STUDY_JSON).is_file():
+            continue
+        study = json.loads((d / STUDY_JSON).read_text())
+        file = f"study_{_safe_file_name(d.name)}.png"
+        shutil.copyfile(d / STUDY_PNG, out_dir / file)
+        ref, choice = study["reference"], study["cheapest_within_tolerance"]
+        named = (f"The cheapest run within {100 * study['tolerance']:g} % of the reference in runout and final height: "
+                 f"{1000 * choice['cell_size_m']:g} mm cells, max Courant {choice['max_courant']:g}, "
+                 f"{choice['wall_time_s']:.1f} s." if choice else
+                 f"No run is within {100 * study['tolerance']:g} % of the reference.")
+        figures.append(Figure(file, f"Speed against accuracy: {d.name}",
+                              f"Each run's error in runout, final height and profile (L1) against the reference "
+                              f"({1000 * ref['cell_size_m']:g} mm, max Courant {ref['max_courant']:g}, "
+                              f"{ref['wall_time_s']:.1f} s), against its wall time to rest; the dashed line is the "
+                              f"Pareto front. {named}"))
+    return figures
 
 
 def _default_title(collection: Collection) -> str:

@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Callable, TextIO
 
 from . import failures
+from .atomic import write_json
 from .case import ALPHA_FIELD, read_case_scene, written_times
 from .domain import resolve
 from .errors import FoampileError
@@ -231,16 +232,6 @@ def read_run_record(case_dir: Path) -> RunRecord | None:
     return RunRecord(**json.loads(path.read_text()))
 
 
-def _write_json_atomically(path: Path, data: object) -> None:
-    partial = path.with_name(path.name + ".partial")
-    partial.write_text(json.dumps(data, indent=2) + "\n")
-    os.replace(partial, path)
-
-
-_FOOTER = "// ****"
-_RESTART_FIELDS = ("U", "p_rgh")
-
-
 def _time_folder_complete(folder: Path, phase_field: str) -> bool:
     """Whether a written time holds every field a restart reads, each written to its last line.
 
@@ -387,7 +378,7 @@ def run_case(
         log_tail=log_tail,
         ranks=ranks,
     )
-    _write_json_atomically(case_dir / RUN_RECORD, asdict(record))
+    write_json(case_dir / RUN_RECORD, asdict(record))
     if failure is not None:
         if failure.kind == failures.CRASHED:
             report(f"interFoam crashed; the end of log.interFoam:\n{log_tail}")

@@ -12,7 +12,6 @@ from __future__ import annotations
 import csv
 import itertools
 import json
-import os
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -20,11 +19,24 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from .case import write_case
-from .config import Scene, load_scene
+from .atomic import write_json
+from .case import read_case_scene
 from .errors import FoampileError
-from .post import post_process, read_profiles
-from .runner import RunFailed, run_case
+from .post import read_profiles
+from .sweep import (
+    RESULTS_FILE,
+    SWEEP_FILE,
+    Axis,
+    Base,
+    CaseResult,
+    Point,
+    SweepPlan,
+    format_result,
+    prepare_cases,
+    read_result,
+    run_one_case,
+    write_results_csv,
+)
 
 STUDY_CSV = "study.csv"
 STUDY_PNG = "study.png"
@@ -38,7 +50,7 @@ class Setting:
 
     @property
     def name(self) -> str:
-        return f"cell_size={self.cell_size:g}_max_courant={self.max_courant:g}"
+        return f"cell_size={self.cell_size:g},max_courant={self.max_courant:g}"
 
     def overrides(self) -> list[str]:
         return [
@@ -96,56 +108,57 @@ def _reference(settings: Sequence[Setting]) -> Setting:
 
 
 def run_study(
-    base: Scene,
-    base_overrides: Sequence[str],
+    base: Base,
     settings: Sequence[Setting],
     out_dir: Path,
     *,
-    preset: str | None,
-    config: Path | None,
     tolerance: float,
     report: Callable[[str], None] = print,
 ) -> dict:
-    """Run every setting serially (wall times are only comparable one run at a time), then compare."""
-    from .native import library_path
+    """Run every setting, serially (wall times are only comparable one run at a time), then compare.
 
+    The study folder is a sweep folder (sweep.json, sweep.csv, one case per setting), so that
+    `foampile report` shows its cases like any sweep's, and a rerun continues where it stopped.
+    """
+    out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    library = library_path(report=report)
-    cases: dict[Setting, Path] = {}
-    scenes = {s: load_scene(config, preset=preset, overrides=[*base_overrides, *s.overrides()]) for s in settings}
-    rows: dict[Setting, StudyRow] = {}
-    for setting in sorted(settings, key=lambda s: (-s.cell_size, -s.max_courant)):
-        scene = scenes[setting]
-        case = out_dir / setting.name
-        if not (case / "scene.json").is_file():
-            write_case(scene, case, library)
-        report(f"study: {setting.name}")
-        row = StudyRow(setting.cell_size, setting.max_courant, status="at_rest")
-        try:
-            with open(os.devnull, "w") as quiet:
-                record = run_case(case, report=lambda m: None, progress_stream=quiet)
-            summary = post_process(case, report=lambda m: None)
-            row.cells, row.steps, row.wall_time_s = record.cells, record.steps, record.wall_time_s
-            row.runout_m, row.final_height_m = summary["runout_m"], summary["final_height_m"]
-        except RunFailed as failed:
-            row.status = failed.record.status
-            row.wall_time_s = failed.record.wall_time_s
-        rows[setting] = row
-        cases[setting] = case
-        report(f"study: {setting.name}: {row.status}, wall {row.wall_time_s or 0:.1f} s")
+    ordered = sorted(settings, key=lambda s: (-s.cell_size, -s.max_courant))
+    points = [Point(s.name, {"numerics.cell_size": s.cell_size, "numerics.max_courant": s.max_courant},
+                    tuple(s.overrides())) for s in ordered]
+    ready, invalid = prepare_cases(base, points, out_dir, force=False, report=report)
+    for result in invalid:
+        report(f"study: {result.name}: {result.reason}")
+    axes = [Axis("numerics.cell_size", tuple(sorted({s.cell_size for s in settings}, reverse=True)), ()),
+            Axis("numerics.max_courant", tuple(sorted({s.max_courant for s in settings}, reverse=True)), ())]
+    plan = SweepPlan(
+        base_config=str(base.config.resolve()) if base.config else None, base_preset=base.preset,
+        sets=list(base.sets), vary=[{"key": a.key, "values": list(a.values)} for a in axes],
+        keep="area", jobs=1, cases=[{"name": p.name, "values": p.values} for p in points],
+    )
+    write_json(out_dir / SWEEP_FILE, asdict(plan))
 
+    results: dict[str, CaseResult] = {r.name: r for r in invalid}
+    for point, case_dir in ready:
+        report(f"study: {point.name}")
+        run_one_case(case_dir)
+        results[point.name] = read_result(point, case_dir)
+        report(f"study: {format_result(results[point.name])}")
+    write_results_csv(out_dir / RESULTS_FILE, axes, [results[p.name] for p in points])
+
+    rows = {s: _row(s, results[s.name]) for s in ordered}
     reference = _reference(settings)
     ref_row = rows[reference]
     if ref_row.status != "at_rest":
         raise FoampileError(f"the reference run {reference.name} failed ({ref_row.status}): nothing to compare with")
-    ref_profiles = read_profiles(cases[reference], scenes[reference])
+    ref_case = out_dir / reference.name
+    ref_profiles = read_profiles(ref_case, read_case_scene(ref_case))
     for setting, row in rows.items():
         if row.status != "at_rest":
             continue
-        assert row.runout_m is not None and row.final_height_m is not None
         row.runout_error = row.runout_m / ref_row.runout_m - 1.0  # type: ignore[operator]
         row.final_height_error = row.final_height_m / ref_row.final_height_m - 1.0  # type: ignore[operator]
-        profiles = read_profiles(cases[setting], scenes[setting])
+        case = out_dir / setting.name
+        profiles = read_profiles(case, read_case_scene(case))
         row.profile_l1_error = profile_l1_distance(
             profiles.x, profiles.heights[-1], ref_profiles.x, ref_profiles.heights[-1]
         )
@@ -153,18 +166,18 @@ def run_study(
     flags = pareto_front([r.wall_time_s or 0.0 for r in compared], [_worst_error(r) for r in compared])
     for row, flag in zip(compared, flags):
         row.pareto = flag
-    ordered = sorted(rows.values(), key=lambda r: (-r.cell_size_m, -r.max_courant))
-    choice = cheapest_within([r for r in ordered if r is not ref_row], tolerance)
-    _write_csv(out_dir / STUDY_CSV, ordered)
+    table = list(rows.values())
+    choice = cheapest_within([r for r in table if r is not ref_row], tolerance)
+    _write_csv(out_dir / STUDY_CSV, table)
     result = {
-        "scene": base.name,
+        "scene": base.load().name,
         "date": time.strftime("%Y-%m-%d"),
         "reference": asdict(ref_row),
         "tolerance": tolerance,
         "cheapest_within_tolerance": asdict(choice) if choice else None,
     }
     (out_dir / STUDY_JSON).write_text(json.dumps(result, indent=2) + "\n")
-    plot_study(out_dir / STUDY_PNG, ordered, ref_row, choice, tolerance, base.name)
+    plot_study(out_dir / STUDY_PNG, table, ref_row, choice, tolerance, result["scene"])
     if choice:
         report(
             f"study: cheapest within {100 * tolerance:g} % of the reference: cell size {choice.cell_size_m:g} m,"
@@ -175,6 +188,16 @@ def run_study(
         report(f"study: no run is within {100 * tolerance:g} % of the reference")
     report(f"study: {out_dir / STUDY_CSV}, {out_dir / STUDY_PNG}")
     return result
+
+
+def _row(setting: Setting, result: CaseResult) -> StudyRow:
+    s = result.summary if result.status == "at_rest" else None
+    return StudyRow(
+        setting.cell_size, setting.max_courant, result.status,
+        cells=s["cells"] if s else None, steps=s["time_steps"] if s else None,
+        wall_time_s=s["wall_time_s"] if s else None,
+        runout_m=s["runout_m"] if s else None, final_height_m=s["final_height_m"] if s else None,
+    )
 
 
 def _worst_error(row: StudyRow) -> float:

@@ -32,6 +32,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Literal, Sequence
 
+from .atomic import write_atomically, write_json
 from .config import ConfigError, Pile, Scene, describe_keys, load_scene, parse_override
 from .errors import FoampileError
 
@@ -213,12 +214,6 @@ def default_jobs() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def _write_json(path: Path, data: Any) -> None:
-    partial = path.with_name(f".{path.name}.partial")
-    partial.write_text(json.dumps(data, indent=2) + "\n")
-    os.replace(partial, path)
-
-
 def run_one_case(case_dir: Path, retry: bool = False, ranks: int = 1) -> dict[str, Any]:
     """Run and post-process one case, its messages into its own log; returns (and records) its status.
 
@@ -258,7 +253,7 @@ def run_one_case(case_dir: Path, retry: bool = False, ranks: int = 1) -> dict[st
             report(status["traceback"])
     # Wall-clock start and end: they show how many cases ran at once.
     status.update(started_at=started_at, ended_at=time.time())
-    _write_json(case_dir / CASE_STATUS_FILE, status)
+    write_json(case_dir / CASE_STATUS_FILE, status)
     return status
 
 
@@ -309,19 +304,20 @@ def write_results_csv(path: Path, axes: Sequence[Axis], results: Sequence[CaseRe
     """``sweep.csv``: one row per case, its varied values then its results (docs/reports.md)."""
     varied = [a.key for a in axes]
     derived = ["pile.length", "pile.height"] if ASPECT_RATIO in varied else []
-    partial = path.with_name(f".{path.name}.partial")
-    with open(partial, "w", newline="") as stream:
-        writer = csv.writer(stream)
-        writer.writerow(["case", *varied, *derived, *RESULT_COLUMNS])
-        for r in results:
-            scene = (r.summary or {}).get("scene", {})
-            pile = scene.get("pile", {})
-            row = r.row()
-            writer.writerow(
-                [r.name, *(r.values[k] for k in varied), *(pile.get(k.split(".")[1], "") for k in derived),
-                 *("" if row[c] is None else row[c] for c in RESULT_COLUMNS)]
-            )
-    os.replace(partial, path)
+
+    def write(partial: Path) -> None:
+        with open(partial, "w", newline="") as stream:
+            writer = csv.writer(stream)
+            writer.writerow(["case", *varied, *derived, *RESULT_COLUMNS])
+            for r in results:
+                pile = (r.summary or {}).get("scene", {}).get("pile", {})
+                row = r.row()
+                writer.writerow(
+                    [r.name, *(r.values[k] for k in varied), *(pile.get(k.split(".")[1], "") for k in derived),
+                     *("" if row[c] is None else row[c] for c in RESULT_COLUMNS)]
+                )
+
+    write_atomically(path, write)
 
 
 def read_result(point: Point, case_dir: Path) -> CaseResult:
@@ -394,7 +390,7 @@ def plan_sweep(
         sets=list(base.sets), vary=[{"key": a.key, "values": list(a.values)} for a in axes],
         keep=keep, jobs=jobs, ranks=ranks, cases=[{"name": p.name, "values": p.values} for p in points],
     )
-    _write_json(out_dir / SWEEP_FILE, asdict(plan))
+    write_json(out_dir / SWEEP_FILE, asdict(plan))
     return points, ready, invalid
 
 
