@@ -35,7 +35,6 @@ from foampile.post import read_history, read_profiles as read_heap_profiles  # n
 from foampile.rheology import (  # noqa: E402
     Law,
     bagnold_profile,
-    capped_creep_profile,
     couette_with_slip,
     mu_of_i,
     steady_layer_profile,

@@ -171,6 +171,7 @@ class Numerics:
     write_interval: float = _f(0.05, "simulated time between written fields", "s", gt=0)
     end_time: float = _f(2.0, "end-time cap if the grains never come to rest", "s", gt=0)
     min_cells_across_pile: int = _f(4, "fewest cells across the pile's shorter side", "", ge=2, le=1000)
+    max_cells: int = _f(2_000_000, "refuse a mesh larger than this (a typo in a size, not a study)", "", ge=1)
     volume_tolerance: float = _f(
         0.01, "a run whose grain volume drifts further than this fraction is stopped", "", gt=0, le=1
     )
@@ -343,10 +344,26 @@ def _check_scene(scene: Scene) -> None:
     _check_rheology(scene.rheology)
 
 
+def _check_mesh_size(scene: Scene) -> None:
+    from .domain import mesh_for  # domain builds on this module
+
+    cell = scene.numerics.cell_size
+    try:
+        cells = mesh_for(scene).cells
+    except (OverflowError, ValueError):
+        cells = math.inf
+    if cells > scene.numerics.max_cells:
+        raise ConfigError(
+            f"numerics.cell_size = {cell:g} m gives {cells:.3g} cells for this pile and domain: allowed at most"
+            f" numerics.max_cells = {scene.numerics.max_cells} (raise it, or choose a larger cell size)"
+        )
+
+
 def scene_from_dict(data: Mapping[str, Any]) -> Scene:
     """Build and validate a scene from nested plain data (as read from TOML)."""
     scene = _build(Scene, data, "")
     _check_scene(scene)
+    _check_mesh_size(scene)
     return scene
 
 

@@ -10,8 +10,6 @@ front (in it there is no pressure, hence no yield stress), and that film must no
 from __future__ import annotations
 
 import csv
-import json
-import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable

@@ -232,6 +232,10 @@ def read_run_record(case_dir: Path) -> RunRecord | None:
     return RunRecord(**json.loads(path.read_text()))
 
 
+_FOOTER = "// ****"
+_RESTART_FIELDS = ("U", "p_rgh")
+
+
 def _time_folder_complete(folder: Path, phase_field: str) -> bool:
     """Whether a written time holds every field a restart reads, each written to its last line.
 

@@ -69,7 +69,8 @@ def test_any_scene_is_a_case_or_one_clear_line(data: dict[str, Any]) -> None:
     files = render_case(scene, LIBRARY)
     transport = files["constant/transportProperties"]
     # Only names from the schema's fixed choices reach the dictionaries.
-    assert re.search(r"transportModel\s+MohrCoulombVonMises;", transport)
+    assert re.search(rf"transportModel\s+{scene.rheology.model};", transport)
+    assert scene.rheology.model in ("MohrCoulombVonMises", "muI")
     for name, text in files.items():
         # The schema lets no NaN or infinity through to a dictionary (comments may quote the name).
         entries = re.sub(r"/\*.*?\*/|//[^\n]*", "", text, flags=re.DOTALL)

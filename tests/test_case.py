@@ -43,7 +43,7 @@ def test_a_case_has_every_file_and_the_scene_values() -> None:
     assert float(entry(control, "endTime")) == scene.numerics.end_time
     mesh = mesh_for(scene)
     assert f"({mesh.nx} {mesh.ny} 1)" in files["system/blockMeshDict"]
-    assert f"box (-1 -1 -1) (0.2 0.1 1)" in files["system/setFieldsDict"]
+    assert "box (-1 -1 -1) (0.2 0.1 1)" in files["system/setFieldsDict"]
     assert "{{" not in "".join(files.values())
 
 

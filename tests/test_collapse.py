@@ -24,7 +24,6 @@ import numpy as np
 import pytest
 
 from foampile.case import read_case_scene
-from foampile.domain import mesh_for
 from foampile.post import read_profiles
 
 pytestmark = pytest.mark.openfoam

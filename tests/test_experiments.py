@@ -10,7 +10,7 @@ import pytest
 
 from foampile.case import render_case, scene_to_toml
 from foampile.config import ConfigError, load_scene, scene_from_dict
-from foampile.domain import estimate_runout, resolve
+from foampile.domain import resolve
 from foampile.errors import FoampileError
 from foampile.experiments import (
     LAWS,
