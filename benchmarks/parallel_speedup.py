@@ -1,6 +1,6 @@
 """Benchmark 3: speed-up on 2 MPI ranks for a case of 20k cells or more.
 
-    python benchmarks/parallel_speedup.py [--cell-size 0.002] [--steps 100] [--repeats 3]
+    python benchmarks/parallel_speedup.py [--cell-size 0.002] [--steps 300] [--repeats 3]
 
 Case II at 2 mm cells (22,600 cells) takes the same fixed number of time steps from rest, serial and
 on 2 ranks (decomposePar along x, mpirun as root); the medians and their ratio are printed and
@@ -22,7 +22,7 @@ from _common import append, fixed_steps, foam, render, set_entries
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cell-size", type=float, default=0.002)
-    parser.add_argument("--steps", type=int, default=100)
+    parser.add_argument("--steps", type=int, default=300)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--delta-t", type=float, default=1e-4)
     args = parser.parse_args()

@@ -21,17 +21,20 @@ from _common import render, set_entries, append
 from foampile.post import post_process
 from foampile.runner import RunFailed, run_case
 
-GAUSS_SEIDEL = "{ solver smoothSolver; smoother symGaussSeidel; tolerance 1e-07; relTol 0; }"
 GAMG = "{ solver GAMG; smoother DIC; tolerance 1e-07; relTol 0.05; }"
 GAMG_FINAL = "{ solver GAMG; smoother DIC; tolerance 1e-07; relTol 0; }"
+# foamDictionary cannot address the regex key "U.*": that one is edited as text.
+KRYLOV_U = "solver          PBiCGStab;\n        preconditioner  DILU;"
+GAUSS_SEIDEL_U = "solver          smoothSolver;\n        smoother        symGaussSeidel;"
 
-VARIANTS: dict[str, tuple[dict[str, dict[str, str]], list[str]]] = {
-    "defaults (U PBiCGStab+DILU, p_rgh PCG+DIC, 3 correctors, predictor on, write 0.05 s)": ({}, []),
-    "U smoothSolver symGaussSeidel": ({"system/fvSolution": {'solvers."U.*"': GAUSS_SEIDEL}}, []),
-    "p_rgh GAMG": ({"system/fvSolution": {"solvers.p_rgh": GAMG, "solvers.p_rghFinal": GAMG_FINAL}}, []),
-    "2 pressure correctors": ({"system/fvSolution": {"PIMPLE.nCorrectors": "2"}}, []),
-    "momentum predictor off": ({"system/fvSolution": {"PIMPLE.momentumPredictor": "no"}}, []),
-    "write every 0.01 s": ({}, ["numerics.write_interval=0.01"]),
+Edits = dict[str, dict[str, str]]
+VARIANTS: dict[str, tuple[Edits, dict[str, tuple[str, str]], list[str]]] = {
+    "defaults (U PBiCGStab+DILU, p_rgh PCG+DIC, 3 correctors, predictor on, write 0.05 s)": ({}, {}, []),
+    "U smoothSolver symGaussSeidel": ({}, {"system/fvSolution": (KRYLOV_U, GAUSS_SEIDEL_U)}, []),
+    "p_rgh GAMG": ({"system/fvSolution": {"solvers.p_rgh": GAMG, "solvers.p_rghFinal": GAMG_FINAL}}, {}, []),
+    "2 pressure correctors": ({"system/fvSolution": {"PIMPLE.nCorrectors": "2"}}, {}, []),
+    "momentum predictor off": ({"system/fvSolution": {"PIMPLE.momentumPredictor": "no"}}, {}, []),
+    "write every 0.01 s": ({}, {}, ["numerics.write_interval=0.01"]),
 }
 
 
@@ -42,12 +45,17 @@ def main() -> None:
     args = parser.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as tmp, open(os.devnull, "w") as quiet:
-        for n, (label, (edits, overrides)) in enumerate(VARIANTS.items()):
+        for n, (label, (edits, replacements, overrides)) in enumerate(VARIANTS.items()):
             walls, summary, status = [], None, "at_rest"
             for repeat in range(args.repeats):
                 case = render(Path(tmp) / f"v{n}-{repeat}", args.preset, overrides)
                 for dictionary, entries in edits.items():
                     set_entries(case, dictionary, entries)
+                for dictionary, (old, new) in replacements.items():
+                    path = case / dictionary
+                    text = path.read_text()
+                    assert old in text, f"{dictionary} no longer holds {old!r}"
+                    path.write_text(text.replace(old, new))
                 try:
                     record = run_case(case, report=lambda m: None, progress_stream=quiet)
                     walls.append(record.wall_time_s)

@@ -1,4 +1,4 @@
-"""The ``foampile`` command line: bootstrap, doctor, setup, run, post, and demo (all of them).
+"""foampile: granular column collapse with OpenFOAM, from a scene to a deposit and a report.
 
 Expected failures (``FoampileError``) print one line and exit non-zero, without a traceback.
 """

@@ -171,6 +171,9 @@ class Numerics:
     write_interval: float = _f(0.05, "simulated time between written fields", "s", gt=0)
     end_time: float = _f(2.0, "end-time cap if the grains never come to rest", "s", gt=0)
     min_cells_across_pile: int = _f(4, "fewest cells across the pile's shorter side", "", ge=2, le=1000)
+    gravity_ramp: float = _f(
+        0.0, "gravity rises from 0 to g over this time (the paper: 0.01 s); 0 = full from the start", "s", ge=0
+    )
     max_cells: int = _f(2_000_000, "refuse a mesh larger than this (a typo in a size, not a study)", "", ge=1)
     volume_tolerance: float = _f(
         0.01, "a run whose grain volume drifts further than this fraction is stopped", "", gt=0, le=1

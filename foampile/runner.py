@@ -176,7 +176,7 @@ def run_tool(
         process = subprocess.Popen(
             args,
             cwd=case_dir,
-            env=openfoam_env(),
+            env={**openfoam_env(), "PWD": str(case_dir.resolve())},  # OpenFOAM warns when PWD is not the cwd
             stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL,

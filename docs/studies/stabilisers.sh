@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Which of the paper's stabilisers change the answer or the stability (docs/speed-accuracy.md):
-# Case I at its default mesh with the surface tension, alpha and beta each varied alone.
+# Case I at its default mesh with the surface tension, alpha, beta and the gravity ramp each varied alone.
 # Writes docs/studies/stabilisers/<name>.csv (the sweeps' tables); cases in ${STUDY_WORK:-/tmp/foampile-studies}.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -15,3 +15,4 @@ run() {
 run surface_tension --vary interface.surface_tension=0,2e-5,2e-3
 run alpha --vary rheology.alpha=0,1,10
 run beta --vary rheology.beta=0.0075,0.075,0.75
+run gravity_ramp --vary numerics.gravity_ramp=0,0.01,0.05

@@ -14,7 +14,7 @@ map() {
     python "$here/stability_map.py" "$here/stability/$name.csv" "$x" "$y" --facet "$facet" \
         --title "$title" -o "$here/stability/$name.png"
 }
-names="${*:-beta-courant alpha-cells}"
+names="${*:-beta-courant alpha-cells mui-cap-courant}"
 for name in $names; do
     case "$name" in
         beta-courant) map "$name" numerics.max_courant rheology.beta numerics.max_time_step \
@@ -24,6 +24,11 @@ for name in $names; do
         alpha-cells) map "$name" numerics.max_courant rheology.alpha numerics.cell_size \
             "MohrCoulombVonMises: alpha x max Courant x cell size" \
             --vary rheology.alpha=0,1,10 --vary numerics.max_courant=0.5,2 --vary numerics.cell_size=0.005,0.0033 ;;
-        *) echo "unknown map $name (rheology maps: see docs/rheology.md)" >&2; exit 2 ;;
+        mui-cap-courant) map "$name" numerics.max_courant rheology.viscosity_cap numerics.cell_size \
+            "mu(I) (glass beads), cap regularisation: cap x max Courant x cell size" \
+            --set rheology.model=muI --set rheology.regularisation=cap --set domain.runout_margin=2 \
+            --vary rheology.viscosity_cap=0.5,2,10 --vary numerics.max_courant=0.25,0.5,1,2 \
+            --vary numerics.cell_size=0.005,0.0033 ;;
+        *) echo "unknown map $name" >&2; exit 2 ;;
     esac
 done
