@@ -179,7 +179,7 @@ def plot_final_profile(path: Path, scene: Scene, profiles: Profiles, summary: di
 
 
 def post_process(case_dir: Path, report: Callable[[str], None] = print) -> dict[str, Any]:
-    """Write ``post/profiles.csv``, ``post/history.csv``, ``post/summary.json``, ``post/final_profile.png``."""
+    """Write ``post/profiles.csv``, ``history.csv``, ``summary.json``, ``final_profile.png`` and ``vtk/``."""
     case_dir = Path(case_dir)
     scene = read_case_scene(case_dir)
     profiles = read_profiles(case_dir, scene)
