@@ -1,0 +1,93 @@
+"""Benchmark 5: steps and wall time to rest against cell size, the old time step against the new.
+
+    python benchmarks/time_step.py [--scenes case-i,case-ii,peer] [--cell-sizes 0.01,0.005,0.0025]
+
+For each scene and cell size, two runs to rest in one invocation, serially:
+
+- before: the step capped at 80 dx^2 / nu_max with 3 pressure correctors and Courant numbers of 0.5
+  (foampile's defaults until issue 11; only the relaxation factor of 1 that they also had cannot be
+  set from a scene, so the "before" here runs without it, as everything now does);
+- after: the defaults (Courant-limited steps, pressure correctors 0.025 m / dx, Courant numbers 0.25).
+
+Printed and appended to results/time_step.csv: steps, wall time, time to rest, runout and final height
+of each, the wall-time ratio before/after, and, per scheme, how the steps grow from one cell size to
+the next (the old scheme: like dx^-2; the new: like dx^-1). "peer" is OpenFOAM-muI's tutorial scene
+made 2D (benchmarks/scenes/peer-2d.toml).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+from pathlib import Path
+
+from _common import append
+
+from foampile.case import write_case
+from foampile.openfoam.build import library_path
+from foampile.results import post_process
+from foampile.run import RunFailed, run_case
+from foampile.scene import load_scene, mesh_for
+
+SCENES = {"case-i": {"preset": "case-i"}, "case-ii": {"preset": "case-ii"},
+          "peer": {"path": Path(__file__).resolve().parent / "scenes" / "peer-2d.toml"}}
+
+
+def before(scene_args: dict, cell: float) -> list[str]:
+    """The old scheme's settings for this scene and cell size."""
+    scene = load_scene(scene_args.get("path"), preset=scene_args.get("preset"), overrides=[f"numerics.cell_size={cell}"])
+    mesh = mesh_for(scene)
+    cap = 80 * min(mesh.dx, mesh.dy) ** 2 / scene.rheology.viscosity_cap
+    return [f"numerics.max_time_step={cap!r}", "numerics.pressure_correctors=3",
+            "numerics.max_courant=0.5", "numerics.max_alpha_courant=0.5"]
+
+
+def run(root: Path, name: str, scene_args: dict, overrides: list[str]) -> dict:
+    scene = load_scene(scene_args.get("path"), preset=scene_args.get("preset"), overrides=overrides)
+    case = write_case(scene, root / name, library_path(report=lambda m: None))
+    with open(os.devnull, "w") as quiet:
+        try:
+            record = run_case(case, report=lambda m: None, progress_stream=quiet)
+        except RunFailed as failed:
+            record = failed.record
+    row = {"status": str(record.status), "steps": record.steps, "wall_s": round(record.wall_time_s, 2),
+           "cells": record.cells, "time_to_rest_s": record.time_to_rest_s}
+    if record.status.has_deposit:
+        summary = post_process(case, report=lambda m: None)
+        row.update(runout_m=round(summary.runout_m, 5), final_height_m=round(summary.final_height_m, 5),
+                   final_peak_speed_m_per_s=summary.final_peak_speed_m_per_s)
+    return row
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scenes", default="case-i,case-ii,peer")
+    parser.add_argument("--cell-sizes", default="0.01,0.005,0.0025")
+    args = parser.parse_args()
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in args.scenes.split(","):
+            scene_args = SCENES[name]
+            for cell in (float(c) for c in args.cell_sizes.split(",")):
+                base = [f"numerics.cell_size={cell}"]
+                for scheme, extra in (("before", before(scene_args, cell)), ("after", [])):
+                    row = {"scene": name, "cell_m": cell, "scheme": scheme,
+                           **run(Path(tmp), f"{name}-{cell}-{scheme}", scene_args, base + extra)}
+                    rows.append(row)
+                    print(row, flush=True)
+    for name in args.scenes.split(","):
+        mine = [r for r in rows if r["scene"] == name]
+        for cell in sorted({r["cell_m"] for r in mine}, reverse=True):
+            old, new = (next(r for r in mine if r["cell_m"] == cell and r["scheme"] == s) for s in ("before", "after"))
+            print(f"{name} {1000 * cell:g} mm: steps {old['steps']} -> {new['steps']}, wall {old['wall_s']} -> "
+                  f"{new['wall_s']} s ({old['wall_s'] / new['wall_s']:.2f}x faster)")
+        for scheme in ("before", "after"):
+            steps = [r["steps"] for r in sorted((r for r in mine if r["scheme"] == scheme), key=lambda r: -r["cell_m"])]
+            growth = ", ".join(f"{b / a:.2f}" for a, b in zip(steps, steps[1:]))
+            print(f"{name} {scheme}: steps grow by {growth} per halving of the cell size")
+    print("appended to", append("time_step", rows))
+
+
+if __name__ == "__main__":
+    main()
