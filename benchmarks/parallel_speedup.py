@@ -2,9 +2,11 @@
 
     python benchmarks/parallel_speedup.py [--cell-size 0.002] [--steps 300] [--repeats 3]
 
-Case II at 2 mm cells (22,600 cells) takes the same fixed number of time steps from rest, serial and
+Case II at 2 mm cells (22,752 cells) takes the same fixed number of time steps from rest, serial and
 on 2 ranks (decomposePar along x, mpirun as root); the medians and their ratio are printed and
-appended to results/parallel_speedup.csv.
+appended to results/parallel_speedup.csv. The step, 4e-4 s, is about the mean Courant-limited
+step of that run to rest (2237 steps to t = 0.84 s), with the scene's own pressure correctors
+(13 at 2 mm), so the work per step is what a real run does.
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ def main() -> None:
     parser.add_argument("--cell-size", type=float, default=0.002)
     parser.add_argument("--steps", type=int, default=300)
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--delta-t", type=float, default=1e-4)
+    parser.add_argument("--delta-t", type=float, default=4e-4)
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         base = render(Path(tmp) / "base", "case-ii", [f"numerics.cell_size={args.cell_size}"])

@@ -23,10 +23,11 @@ from foampile.run import RunFailed, Status, run_case
 
 # Each variant is scene overrides: the solver settings are scene keys (`foampile keys numerics`).
 VARIANTS: dict[str, list[str]] = {
-    "defaults (U PBiCGStab+DILU, p_rgh PCG+DIC, 3 correctors, predictor on, write 0.05 s)": [],
+    "defaults (U PBiCGStab+DILU, p_rgh PCG+DIC, auto correctors, predictor on, write 0.05 s)": [],
     "U smoothSolver symGaussSeidel": ["numerics.velocity_solver=smoothSolver"],
     "p_rgh GAMG": ["numerics.pressure_solver=GAMG"],
-    "2 pressure correctors": ["numerics.pressure_correctors=2"],
+    "3 pressure correctors (the old fixed count)": ["numerics.pressure_correctors=3"],
+    "10 pressure correctors (twice the auto count at 5 mm)": ["numerics.pressure_correctors=10"],
     "momentum predictor off": ["numerics.momentum_predictor=false"],
     "write every 0.01 s": ["numerics.write_interval=0.01"],
 }

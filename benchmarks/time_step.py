@@ -32,6 +32,9 @@ from foampile.scene import load_scene, mesh_for
 
 SCENES = {"case-i": {"preset": "case-i"}, "case-ii": {"preset": "case-ii"},
           "peer": {"path": Path(__file__).resolve().parent / "scenes" / "peer-2d.toml"}}
+# Per scene, the cell sizes run when --cell-sizes is not given: Case II's 2 cm column needs 4 cells
+# across (5 mm at most), and its mesh convergence is slow, so it goes finer.
+CELL_SIZES = {"case-i": (0.01, 0.005, 0.0025), "case-ii": (0.005, 0.0025), "peer": (0.01, 0.005, 0.0025)}
 
 
 def before(scene_args: dict, cell: float) -> list[str]:
@@ -63,13 +66,14 @@ def run(root: Path, name: str, scene_args: dict, overrides: list[str]) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenes", default="case-i,case-ii,peer")
-    parser.add_argument("--cell-sizes", default="0.01,0.005,0.0025")
+    parser.add_argument("--cell-sizes", help="cell sizes [m] for every scene (default: per scene, CELL_SIZES)")
     args = parser.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for name in args.scenes.split(","):
             scene_args = SCENES[name]
-            for cell in (float(c) for c in args.cell_sizes.split(",")):
+            cells = [float(c) for c in args.cell_sizes.split(",")] if args.cell_sizes else CELL_SIZES[name]
+            for cell in cells:
                 base = [f"numerics.cell_size={cell}"]
                 for scheme, extra in (("before", before(scene_args, cell)), ("after", [])):
                     row = {"scene": name, "cell_m": cell, "scheme": scheme,

@@ -165,7 +165,9 @@ def cmd_study(args: argparse.Namespace) -> int:
                               " of their own, and it compares one scene); use `foampile sweep`")
     if len({axis.key for axis in variants}) != len(variants):
         raise ConfigError("--vary: the same key is given twice")
-    run_study(base, settings_grid(args.cell_sizes, args.max_courant, variants), Path(args.out_dir),
+    # Without --max-courant a study keeps the scene's own Courant number, so its cases are the scene's.
+    courants = args.max_courant or [base.load().numerics.max_courant]
+    run_study(base, settings_grid(args.cell_sizes, courants, variants), Path(args.out_dir),
               tolerance=args.tolerance, report=say)
     return 0
 
@@ -359,8 +361,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = add("study", cmd_study, "speed against accuracy: run a scene at several cell sizes and Courant numbers")
     _add_scene_arguments(p)
     p.add_argument("--cell-sizes", type=_numbers, required=True, metavar="DX,DX,...", help="cell sizes [m]")
-    p.add_argument("--max-courant", type=_numbers, default=[0.5], metavar="CO,CO,...",
-                   help="maximum Courant numbers (default 0.5)")
+    p.add_argument("--max-courant", type=_numbers, default=None, metavar="CO,CO,...",
+                   help="maximum Courant numbers (default: the scene's numerics.max_courant)")
     p.add_argument("--tolerance", type=_fraction, default=0.03,
                    help="accepted relative error, > 0 and <= 1 (default 0.03)")
     p.add_argument("--vary", action="append", default=[], metavar="KEY=V1,V2,...",

@@ -1,15 +1,19 @@
 #!/usr/bin/env bash
 # The slot models on OpenFOAM-muI's tutorial scene (preset mui-slot: a 6 x 20 cm mu(I) column in a
-# 2 cm slot; docs/kinds.md), serially, one case at a time (the wall times are the costs compared):
+# 2 cm slot; docs/kinds.md), serially, one case at a time (the wall times are the costs compared),
+# all with the default Courant-limited steps (numerics.max_courant = max_alpha_courant = 0.25,
+# pressure correctors and the slow-flow step bound "auto", from the smallest spacing):
 #   across   the resolved slot at 5 mm in-plane with 2, 4 and 8 cells across its width (the check
-#            behind geometry.slot_cells = 4), and 8 cells at the 4-cell run's time step (1e-3 s);
+#            behind geometry.slot_cells = 4);
 #   models   `foampile study` of the two slot models at 5 mm, the resolved one the reference: the
 #            model-choice table (docs/studies/slot/models/study.csv); and the plane run of the scene;
-#   step     both models with the time step capped at 2.5e-4 s instead of 1e-3 s;
+#   step     both models with the step halved: max_courant = max_alpha_courant = 0.125 (the
+#            slow-flow bound, max_courant dx / (0.5 sqrt(g H)), halves with it);
 #   width    both models at W = 1, 2, 4 and 8 cm (5 mm cells across the resolved one's width):
 #            where the wall-friction model stops agreeing;
 #   tall     both models for a taller, thinner column in the 2 cm slot (2 x 20 cm, a = 10).
-# Writes docs/studies/slot/<phase>*.csv (sweep tables); cases in ${STUDY_WORK:-/tmp/foampile-studies}/slot.
+# Writes docs/studies/slot/<phase>*.csv (sweep tables, plus each case's time steps from its
+# post/summary.json); cases in ${STUDY_WORK:-/tmp/foampile-studies}/slot.
 #   docs/studies/slot.sh [PHASE ...]      then: python3 docs/studies/slot_summary.py
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)/slot"
@@ -17,16 +21,30 @@ work="${STUDY_WORK:-/tmp/foampile-studies}/slot"
 mkdir -p "$here" "$work"
 sweep() {
     local name="$1"; shift
+    rm -rf "$work/$name"  # a fresh sweep: an earlier one's cases would otherwise be kept
     foampile sweep --preset mui-slot --jobs 1 "$@" "$work/$name" || true  # a failed case is a result here
-    cp "$work/$name/sweep.csv" "$here/$name.csv"
+    # sweep.csv, and the steps each case took (its post/summary.json), as the column steps.
+    python3 - "$work/$name" "$here/$name.csv" <<'PY'
+import csv, json, sys
+from pathlib import Path
+sweep, out = Path(sys.argv[1]), Path(sys.argv[2])
+with open(sweep / "sweep.csv", newline="") as stream:
+    rows = list(csv.DictReader(stream))
+for row in rows:
+    summary = sweep / row["case"] / "post" / "summary.json"
+    row["steps"] = json.loads(summary.read_text()).get("time_steps") if summary.is_file() else ""
+with open(out, "w", newline="") as stream:
+    writer = csv.DictWriter(stream, list(rows[0]) if rows else ["case"])
+    writer.writeheader()
+    writer.writerows(rows)
+PY
 }
 # The plane scene of the same column: the slot's keys reset.
 PLANE=(--set geometry.kind=plane --set geometry.slot_width=0)
 for phase in ${@:-across models step width tall}; do
     case "$phase" in
         across)
-            sweep across --vary geometry.slot_cells=2,4,8
-            sweep across-step --set geometry.slot_cells=8 --vary numerics.max_time_step=0.001 ;;
+            sweep across --vary geometry.slot_cells=2,4,8 ;;
         models)
             rm -rf "$work/models"
             foampile study --preset mui-slot --cell-sizes 0.005 --tolerance 0.05 \
@@ -34,7 +52,8 @@ for phase in ${@:-across models step width tall}; do
             mkdir -p "$here/models"
             cp "$work/models"/study.{csv,png,json} "$here/models/"
             sweep plane "${PLANE[@]}" --vary numerics.cell_size=0.005 ;;
-        step) sweep step --set numerics.max_time_step=0.00025 --vary geometry.slot_model=resolved,wall_friction ;;
+        step) sweep step --set numerics.max_courant=0.125 --set numerics.max_alpha_courant=0.125 \
+                  --vary geometry.slot_model=resolved,wall_friction ;;
         width)
             for w in 0.01 0.02 0.04 0.08; do
                 cells=$(python3 -c "print(max(2, 2 * round($w / 0.01)))")  # 5 mm across the width

@@ -2,12 +2,14 @@
 
     python3 docs/studies/slot_summary.py
 
-Writes docs/studies/slot/summary.csv (every run: model, width, cells across, time step, cells,
-wall time, runout, final height, and their differences to the most resolved run of the scene and,
-for a wall-friction run, to the resolved run at equal in-plane resolution and time step) and
-docs/studies/slot/width.png (both models and the plane against the slot's width), and prints the
-model-choice table as Markdown. The most resolved slot: 8 cells across the 2 cm width at the time
-step the default rule gives it (80 h^2 / nu_max with h = 2.5 mm: 2.5e-4 s).
+Writes docs/studies/slot/summary.csv (every run: model, width, cells across, Courant number, cells,
+time steps, wall time, runout, final height, and their differences to the most resolved run of the
+scene and, for a wall-friction run, to the resolved run at equal in-plane resolution and Courant
+number) and docs/studies/slot/width.png (both models and the plane against the slot's width), and
+prints the model-choice table as Markdown. Every run takes the default Courant-limited steps
+(max_courant = max_alpha_courant = 0.25) but the step phase's (0.125). The most resolved slot: 8
+cells across the 2 cm width at the default Courant number (its pressure correctors and slow-flow
+step bound follow its smallest spacing, 2.5 mm across).
 """
 
 from __future__ import annotations
@@ -26,10 +28,15 @@ def rows(name: str) -> list[dict[str, str]]:
         return list(csv.DictReader(stream))
 
 
-def run(model: str, width: float, across: int | None, step: float, row: dict[str, str], note: str = "") -> dict:
+DEFAULT_COURANT = 0.25  # numerics.max_courant = max_alpha_courant, the default
+HALF_COURANT = 0.125  # the step phase
+
+
+def run(model: str, width: float, across: int | None, courant: float, row: dict[str, str], note: str = "") -> dict:
     return {
-        "model": model, "width_m": width, "cells_across": across or "", "max_time_step_s": step,
-        "cells": int(row["cells"]), "wall_time_s": float(row["wall_time_s"]), "runout_m": float(row["runout_m"]),
+        "model": model, "width_m": width, "cells_across": across or "", "max_courant": courant,
+        "cells": int(row["cells"]), "steps": int(row["steps"]) if row.get("steps") else "",
+        "wall_time_s": float(row["wall_time_s"]), "runout_m": float(row["runout_m"]),
         "final_height_m": float(row["final_height_m"]), "status": row["status"], "note": note,
     }
 
@@ -38,31 +45,29 @@ def collect() -> list[dict]:
     out: list[dict] = []
     for r in rows("across"):
         cells = int(r["geometry.slot_cells"])
-        out.append(run("resolved", 0.02, cells, 1e-3 if cells <= 4 else 2.5e-4, r, "across"))
-    for r in rows("across-step"):
-        out.append(run("resolved", 0.02, 8, 1e-3, r, "across, 4-cell step"))
+        out.append(run("resolved", 0.02, cells, DEFAULT_COURANT, r, "across"))
     for r in rows("step"):
         model = r["geometry.slot_model"]
-        out.append(run(model, 0.02, 4 if model == "resolved" else None, 2.5e-4, r, "step"))
+        out.append(run(model, 0.02, 4 if model == "resolved" else None, HALF_COURANT, r, "step"))
     for r in rows("plane"):
-        out.append(run("plane", 0.0, None, 1e-3, r, "plane"))
+        out.append(run("plane", 0.0, None, DEFAULT_COURANT, r, "plane"))
     for width in (0.01, 0.02, 0.04, 0.08):
         for r in rows(f"width-{width}"):
             model = r["geometry.slot_model"]
             across = max(2, 2 * round(width / 0.01)) if model == "resolved" else None
-            out.append(run(model, width, across, 1e-3, r, "width"))
+            out.append(run(model, width, across, DEFAULT_COURANT, r, "width"))
     for r in rows("tall"):
         model = r["geometry.slot_model"]
-        out.append(run(model, 0.02, 4 if model == "resolved" else None, 1e-3, r, "tall column (2 x 20 cm)"))
+        out.append(run(model, 0.02, 4 if model == "resolved" else None, DEFAULT_COURANT, r, "tall column (2 x 20 cm)"))
     return out
 
 
 def pair(runs: list[dict], r: dict) -> dict | None:
-    """The resolved run r compares with at equal in-plane resolution: same scene, width and step."""
+    """The resolved run r compares with at equal in-plane resolution: same scene, width and Courant number."""
     if r["model"] != "wall_friction":
         return None
     return next((b for b in runs if b["model"] == "resolved" and b["width_m"] == r["width_m"]
-                 and b["max_time_step_s"] == r["max_time_step_s"] and b["cells_across"] in (4, 2, 8, 16)
+                 and b["max_courant"] == r["max_courant"] and b["cells_across"] in (4, 2, 8, 16)
                  and (b["note"] == r["note"] or {b["note"], r["note"]} <= {"width", "across"})
                  and (b["width_m"] != 0.02 or b["cells_across"] == 4)), None)
 
@@ -88,12 +93,12 @@ def main() -> None:
         return (f"{100 * r[f'runout_vs_{tag}']:+.1f} % / {100 * r[f'height_vs_{tag}']:+.1f} %,"
                 f" {r[f'cost_vs_{tag}']:.2g}x")
 
-    print("| model | W | note | cells across | step [s] | cells | wall [s] | runout [cm] | height [cm] |"
+    print("| model | W | note | cells across | Courant | cells | steps | wall [s] | runout [cm] | height [cm] |"
           " vs most resolved (runout / height, cost) | vs resolved at equal resolution |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in runs:
-        print(f"| {r['model']} | {100 * r['width_m']:g} cm | {r['note']} | {r['cells_across']} | {r['max_time_step_s']:g} |"
-              f" {r['cells']} | {r['wall_time_s']:.0f} | {100 * r['runout_m']:.1f} | {100 * r['final_height_m']:.2f} |"
+        print(f"| {r['model']} | {100 * r['width_m']:g} cm | {r['note']} | {r['cells_across']} | {r['max_courant']:g} |"
+              f" {r['cells']} | {r['steps']} | {r['wall_time_s']:.0f} | {100 * r['runout_m']:.1f} | {100 * r['final_height_m']:.2f} |"
               f" {vs(r, 'best')} | {vs(r, 'equal')} |")
     plot_width(runs)
 

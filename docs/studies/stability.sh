@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The stability maps of docs/speed-accuracy.md: Case I swept over the regularisation, alpha, the
-# cell size, the maximum Courant number and the time-step cap; each run classified by the runner.
+# cell size, the maximum Courant number and the pressure correctors; each run classified by the runner.
 # Writes docs/studies/stability/<map>.csv and .png; cases in ${STUDY_WORK:-/tmp/foampile-studies}.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -17,10 +17,10 @@ map() {
 names="${*:-beta-courant alpha-cells mui-cap-courant}"
 for name in $names; do
     case "$name" in
-        beta-courant) map "$name" numerics.max_courant rheology.beta numerics.max_time_step \
-            "MohrCoulombVonMises, 5 mm: beta x max Courant x step cap" \
+        beta-courant) map "$name" numerics.max_courant rheology.beta numerics.pressure_correctors \
+            "MohrCoulombVonMises, 5 mm: beta x max Courant x pressure correctors" \
             --vary rheology.beta=0.0075,0.075,0.75 --vary numerics.max_courant=0.25,0.5,1,2 \
-            --vary 'numerics.max_time_step="auto",0.004' ;;
+            --vary 'numerics.pressure_correctors="auto",3' ;;
         alpha-cells) map "$name" numerics.max_courant rheology.alpha numerics.cell_size \
             "MohrCoulombVonMises: alpha x max Courant x cell size" \
             --vary rheology.alpha=0,1,10 --vary numerics.max_courant=0.5,2 --vary numerics.cell_size=0.005,0.0033 ;;

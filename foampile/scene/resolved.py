@@ -39,6 +39,11 @@ MIN_PRESSURE_CORRECTORS = 5
 # number per corrector stays about the same on every mesh (measured: a layer at rest then stays
 # hydrostatic to 1.5 % and still to 1e-4 m/s; at the full sqrt(g H), 0.9 % at 10 % more steps).
 SLOW_SPEED_FRACTION = 0.5
+# The first step: the grains start at rest, where the law's viscosity may sit at its cap before
+# the Courant numbers know of any flow. A first viscous number nu_max dt/dx^2 of 1700 (mu(I) with
+# a 100 m^2/s cap at 2.5 mm) diverged within 3 steps; 80 is the old, measured-stable limit, and
+# interFoam grows the step from there by at most 20 % per step.
+FIRST_STEP_VISCOUS_NUMBER = 80.0
 
 # What case.json's layout is; a case written in another layout is refused with a clear line.
 CASE_FORMAT = 1
@@ -165,7 +170,8 @@ def resolve(scene: Scene) -> ResolvedScene:
         bulk_alpha=BULK_ALPHA,
         max_time_step=max_time_step,
         # A first step well inside the Courant limit; the adaptive step takes over at once.
-        initial_time_step=0.05 * mesh.smallest_spacing / velocity_scale(pile),
+        initial_time_step=min(0.05 * mesh.smallest_spacing / velocity_scale(pile),
+                              FIRST_STEP_VISCOUS_NUMBER * mesh.smallest_spacing**2 / scene.rheology.viscosity_cap),
         pressure_correctors=int(pick(numerics.pressure_correctors, max(correctors))),
         limits=FailureLimits(
             max_courant=10.0 * max(numerics.max_courant, numerics.max_alpha_courant),
