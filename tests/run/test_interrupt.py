@@ -58,7 +58,9 @@ def wait_gone(case: Path, seconds: float = 15) -> None:
 
 @pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL])
 def test_interrupted_run_stops_its_solver_and_continues(tmp_path: Path, library: Path, how: signal.Signals) -> None:
-    scene = load_scene(preset="case-i", overrides=["numerics.write_interval=0.02"])
+    # 3.3 mm cells: at 5 mm the whole run takes 3 s, and on a loaded machine the solver could
+    # finish before the log (written through a pipe) shows t = 0.06 s and the signal is sent.
+    scene = load_scene(preset="case-i", overrides=["numerics.write_interval=0.02", "numerics.cell_size=0.0033"])
     case = write_case(scene, tmp_path / "c", library)
     process = start_run(case)
     process.send_signal(how)
