@@ -36,8 +36,11 @@ def solvers_in(case: Path) -> list[int]:
 
 
 def start_run(case: Path) -> subprocess.Popen[str]:
+    # As from a terminal: a test session started in the background (`nohup ... &`, a CI runner)
+    # has SIGINT ignored, the child would inherit that, and Python would then ignore Ctrl-C too.
     process = subprocess.Popen([sys.executable, "-m", "foampile", "run", str(case)],
-                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     log = case / "log.interFoam"
     deadline = time.monotonic() + 120
     # Wait until the solver has written at least one time folder past the start.
@@ -58,9 +61,7 @@ def wait_gone(case: Path, seconds: float = 15) -> None:
 
 @pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL])
 def test_interrupted_run_stops_its_solver_and_continues(tmp_path: Path, library: Path, how: signal.Signals) -> None:
-    # 3.3 mm cells: at 5 mm the whole run takes 3 s, and on a loaded machine the solver could
-    # finish before the log (written through a pipe) shows t = 0.06 s and the signal is sent.
-    scene = load_scene(preset="case-i", overrides=["numerics.write_interval=0.02", "numerics.cell_size=0.0033"])
+    scene = load_scene(preset="case-i", overrides=["numerics.write_interval=0.02"])
     case = write_case(scene, tmp_path / "c", library)
     process = start_run(case)
     process.send_signal(how)
