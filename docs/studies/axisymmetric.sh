@@ -7,7 +7,7 @@
 #            cylinder to several heights), against Lube et al. 2004 and Lajeunesse et al. 2004;
 #            its report goes to docs/figures/axisymmetric-aspect-ratio/.
 # Serial, one case at a time, with the default Courant-limited steps (max_courant 0.25); the tables
-# get each case's time steps as a column; cases in ${STUDY_WORK:-/tmp/foampile-studies}/axisymmetric.
+# get each case's time steps and interFoam's CPU time as columns; cases in ${STUDY_WORK:-/tmp/foampile-studies}/axisymmetric.
 #   docs/studies/axisymmetric.sh [PHASE ...]
 set -euo pipefail
 studies="$(cd "$(dirname "$0")" && pwd)"
@@ -15,7 +15,7 @@ here="$studies/axisymmetric"
 figures="$studies/../figures/axisymmetric-aspect-ratio"
 work="${STUDY_WORK:-/tmp/foampile-studies}/axisymmetric"
 mkdir -p "$here" "$work"
-# A sweep's sweep.csv, and the steps each case took (its post/summary.json), as the column steps.
+# A sweep's sweep.csv, plus the steps each case took (its post/summary.json) and interFoam's CPU time.
 table() {
     python3 - "$1" "$2" <<'PY'
 import csv, json, sys
@@ -26,6 +26,10 @@ with open(sweep / "sweep.csv", newline="") as stream:
 for row in rows:
     summary = sweep / row["case"] / "post" / "summary.json"
     row["steps"] = json.loads(summary.read_text()).get("time_steps") if summary.is_file() else ""
+    log = sweep / row["case"] / "log.interFoam"
+    times = [line.split()[2] for line in log.read_text().splitlines() if line.startswith("ExecutionTime")] \
+        if log.is_file() else []
+    row["cpu_time_s"] = times[-1] if times else ""  # interFoam's own CPU time: less load-dependent
 with open(out, "w", newline="") as stream:
     writer = csv.DictWriter(stream, list(rows[0]) if rows else ["case"])
     writer.writeheader()

@@ -11,9 +11,11 @@
 #            slow-flow bound, max_courant dx / (0.5 sqrt(g H)), halves with it);
 #   width    both models at W = 1, 2, 4 and 8 cm (5 mm cells across the resolved one's width):
 #            where the wall-friction model stops agreeing;
-#   tall     both models for a taller, thinner column in the 2 cm slot (2 x 20 cm, a = 10).
+#   tall     both models for a taller, thinner column in the 2 cm slot (2 x 20 cm, a = 10);
+#   coefficient  at 1 cm cells, the resolved slot and the wall-friction one with mu_w = mu_s = 0.38
+#            (geometry.wall_friction = "auto") and 0.3: the check behind the side walls' default.
 # Writes docs/studies/slot/<phase>*.csv (sweep tables, plus each case's time steps from its
-# post/summary.json); cases in ${STUDY_WORK:-/tmp/foampile-studies}/slot.
+# post/summary.json and interFoam's CPU time from its log); cases in ${STUDY_WORK:-/tmp/foampile-studies}/slot.
 #   docs/studies/slot.sh [PHASE ...]      then: python3 docs/studies/slot_summary.py
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)/slot"
@@ -23,7 +25,7 @@ sweep() {
     local name="$1"; shift
     rm -rf "$work/$name"  # a fresh sweep: an earlier one's cases would otherwise be kept
     foampile sweep --preset mui-slot --jobs 1 "$@" "$work/$name" || true  # a failed case is a result here
-    # sweep.csv, and the steps each case took (its post/summary.json), as the column steps.
+    # sweep.csv, plus the steps each case took (its post/summary.json) and interFoam's CPU time.
     python3 - "$work/$name" "$here/$name.csv" <<'PY'
 import csv, json, sys
 from pathlib import Path
@@ -33,6 +35,10 @@ with open(sweep / "sweep.csv", newline="") as stream:
 for row in rows:
     summary = sweep / row["case"] / "post" / "summary.json"
     row["steps"] = json.loads(summary.read_text()).get("time_steps") if summary.is_file() else ""
+    log = sweep / row["case"] / "log.interFoam"
+    times = [line.split()[2] for line in log.read_text().splitlines() if line.startswith("ExecutionTime")] \
+        if log.is_file() else []
+    row["cpu_time_s"] = times[-1] if times else ""  # interFoam's own CPU time: less load-dependent
 with open(out, "w", newline="") as stream:
     writer = csv.DictWriter(stream, list(rows[0]) if rows else ["case"])
     writer.writeheader()
@@ -41,7 +47,7 @@ PY
 }
 # The plane scene of the same column: the slot's keys reset.
 PLANE=(--set geometry.kind=plane --set geometry.slot_width=0)
-for phase in ${@:-across models step width tall}; do
+for phase in ${@:-across models step width tall coefficient}; do
     case "$phase" in
         across)
             sweep across --vary geometry.slot_cells=2,4,8 ;;
@@ -61,6 +67,10 @@ for phase in ${@:-across models step width tall}; do
                     --vary geometry.slot_model=resolved,wall_friction
             done ;;
         tall) sweep tall --set pile.length=0.02 --vary geometry.slot_model=resolved,wall_friction ;;
+        coefficient)
+            sweep coefficient-resolved --set numerics.cell_size=0.01 --vary geometry.slot_model=resolved
+            sweep coefficient --set numerics.cell_size=0.01 --set geometry.slot_model=wall_friction \
+                --vary geometry.wall_friction=auto,0.3 ;;
         *) echo "unknown phase $phase" >&2; exit 2 ;;
     esac
 done

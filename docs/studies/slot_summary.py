@@ -3,10 +3,11 @@
     python3 docs/studies/slot_summary.py
 
 Writes docs/studies/slot/summary.csv (every run: model, width, cells across, Courant number, cells,
-time steps, wall time, runout, final height, and their differences to the most resolved run of the
-scene and, for a wall-friction run, to the resolved run at equal in-plane resolution and Courant
-number) and docs/studies/slot/width.png (both models and the plane against the slot's width), and
-prints the model-choice table as Markdown. Every run takes the default Courant-limited steps
+time steps, wall and CPU time, runout, final height, and their differences to the most resolved
+run of the scene and, for a wall-friction run, to the resolved run at equal in-plane resolution
+and Courant number; the cost ratios are of interFoam's CPU time) and docs/studies/slot/width.png
+(both models and the plane against the slot's width), and prints the model-choice table as
+Markdown. Every run takes the default Courant-limited steps
 (max_courant = max_alpha_courant = 0.25) but the step phase's (0.125). The most resolved slot: 8
 cells across the 2 cm width at the default Courant number (its pressure correctors and slow-flow
 step bound follow its smallest spacing, 2.5 mm across).
@@ -36,8 +37,10 @@ def run(model: str, width: float, across: int | None, courant: float, row: dict[
     return {
         "model": model, "width_m": width, "cells_across": across or "", "max_courant": courant,
         "cells": int(row["cells"]), "steps": int(row["steps"]) if row.get("steps") else "",
-        "wall_time_s": float(row["wall_time_s"]), "runout_m": float(row["runout_m"]),
+        "wall_time_s": float(row["wall_time_s"]),
+        "cpu_time_s": float(row["cpu_time_s"]) if row.get("cpu_time_s") else "", "runout_m": float(row["runout_m"]),
         "final_height_m": float(row["final_height_m"]), "status": row["status"], "note": note,
+        "mu_w": 0.38 if model == "wall_friction" else "",  # geometry.wall_friction "auto": mu_s
     }
 
 
@@ -59,7 +62,19 @@ def collect() -> list[dict]:
     for r in rows("tall"):
         model = r["geometry.slot_model"]
         out.append(run(model, 0.02, 4 if model == "resolved" else None, DEFAULT_COURANT, r, "tall column (2 x 20 cm)"))
+    # The side walls' coefficient at 1 cm cells: the resolved slot, and the wall-friction one at each mu_w.
+    for r in rows("coefficient-resolved"):
+        out.append(run("resolved", 0.02, 4, DEFAULT_COURANT, r, "1 cm cells"))
+    for r in rows("coefficient"):
+        out.append(run("wall_friction", 0.02, None, DEFAULT_COURANT, r, "1 cm cells")
+                   | {"mu_w": 0.38 if r["geometry.wall_friction"] == "auto" else float(r["geometry.wall_friction"])})
     return out
+
+
+def cost(r: dict) -> float:
+    """A run's cost: interFoam's CPU time where the table has it (the wall time depends on what else
+    the machine runs), else its wall time."""
+    return r["cpu_time_s"] if r["cpu_time_s"] != "" else r["wall_time_s"]
 
 
 def pair(runs: list[dict], r: dict) -> dict | None:
@@ -77,11 +92,11 @@ def main() -> None:
     best = next(r for r in runs if r["note"] == "across" and r["cells_across"] == 8)
     for r in runs:
         # The issue's scene (W = 2 cm, the 6 x 20 cm column) against its most resolved run.
-        scene = r["width_m"] in (0.0, 0.02) and not r["note"].startswith("tall")
+        scene = r["width_m"] in (0.0, 0.02) and not r["note"].startswith(("tall", "1 cm"))
         for tag, base in (("best", best if scene else None), ("equal", pair(runs, r))):
             r[f"runout_vs_{tag}"] = r["runout_m"] / base["runout_m"] - 1 if base else ""
             r[f"height_vs_{tag}"] = r["final_height_m"] / base["final_height_m"] - 1 if base else ""
-            r[f"cost_vs_{tag}"] = r["wall_time_s"] / base["wall_time_s"] if base else ""
+            r[f"cost_vs_{tag}"] = cost(r) / cost(base) if base else ""
     with open(HERE / "summary.csv", "w", newline="") as stream:
         writer = csv.DictWriter(stream, list(runs[0]))
         writer.writeheader()
@@ -93,12 +108,14 @@ def main() -> None:
         return (f"{100 * r[f'runout_vs_{tag}']:+.1f} % / {100 * r[f'height_vs_{tag}']:+.1f} %,"
                 f" {r[f'cost_vs_{tag}']:.2g}x")
 
-    print("| model | W | note | cells across | Courant | cells | steps | wall [s] | runout [cm] | height [cm] |"
+    print("| model | W | note | cells across | Courant | cells | steps | wall [s] | CPU [s] | runout [cm] | height [cm] |"
           " vs most resolved (runout / height, cost) | vs resolved at equal resolution |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in runs:
-        print(f"| {r['model']} | {100 * r['width_m']:g} cm | {r['note']} | {r['cells_across']} | {r['max_courant']:g} |"
-              f" {r['cells']} | {r['steps']} | {r['wall_time_s']:.0f} | {100 * r['runout_m']:.1f} | {100 * r['final_height_m']:.2f} |"
+        cpu = f"{r['cpu_time_s']:.0f}" if r["cpu_time_s"] != "" else ""
+        note = r["note"] + (f", mu_w {r['mu_w']:g}" if r["note"] == "1 cm cells" and r["mu_w"] != "" else "")
+        print(f"| {r['model']} | {100 * r['width_m']:g} cm | {note} | {r['cells_across']} | {r['max_courant']:g} |"
+              f" {r['cells']} | {r['steps']} | {r['wall_time_s']:.0f} | {cpu} | {100 * r['runout_m']:.1f} | {100 * r['final_height_m']:.2f} |"
               f" {vs(r, 'best')} | {vs(r, 'equal')} |")
     plot_width(runs)
 

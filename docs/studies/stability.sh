@@ -9,7 +9,7 @@ mkdir -p "$here/stability"
 map() {
     local name="$1" x="$2" y="$3" facet="$4" title="$5"; shift 5
     rm -rf "$work/$name"
-    foampile sweep --preset case-i "$@" "$work/$name" || true  # failed cases are the point of a map
+    foampile sweep --preset case-i --jobs 1 "$@" "$work/$name" || true  # failed cases are the point of a map
     cp "$work/$name/sweep.csv" "$here/stability/$name.csv"
     python "$here/stability_map.py" "$here/stability/$name.csv" "$x" "$y" --facet "$facet" \
         --title "$title" -o "$here/stability/$name.png"

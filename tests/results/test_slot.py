@@ -7,7 +7,7 @@ on a coarse mesh (1 cm in-plane, 2 cm slot): they must agree, and the cheap one 
   the grains' mu_s.
 
 The issue's tolerance, 5 % on runout and final height at equal in-plane resolution (measured here
-at 1 cm: runout 27.5 against 27.0 cm, -1.8 %; height 10.9 against 11.1 cm, +1.8 %; docs/kinds.md
+at 1 cm: runout 26.9 against 26.3 cm, -2.1 %; height 10.92 against 11.10 cm, +1.7 %; docs/kinds.md
 has the 5 mm numbers). Both are far from the plane 2D run of the same scene (51 cm): a slot
 experiment is not a plane one. The resolved slot reports the spread of its deposit across the
 width, and the wall-friction run costs a fraction of it (half the cells, and fewer steps: measured
