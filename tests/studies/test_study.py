@@ -64,6 +64,20 @@ def test_a_study_refuses_to_vary_what_has_options_of_its_own(tmp_path: Path) -> 
     assert not (tmp_path / "s").exists()
 
 
+def test_a_study_keeps_the_scenes_courant_number_unless_told(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # Its cases are then the scene's own runs (the presets' 0.25); it used to put 0.5 in every case.
+    import foampile.studies
+    from foampile.cli import main
+
+    grids = []
+    monkeypatch.setattr(foampile.studies, "run_study", lambda base, settings, *a, **k: grids.append(settings))
+    assert main(["study", "--preset", "case-i", "--cell-sizes", "0.01", str(tmp_path / "a")]) == 0
+    assert main(["study", "--preset", "case-i", "--set", "numerics.max_courant=0.4", "--cell-sizes", "0.01",
+                 str(tmp_path / "b")]) == 0
+    assert main(["study", "--preset", "case-i", "--cell-sizes", "0.01", "--max-courant", "1,2", str(tmp_path / "c")]) == 0
+    assert [[s.max_courant for s in grid] for grid in grids] == [[0.25], [0.4], [1.0, 2.0]]
+
+
 @pytest.mark.openfoam
 def test_study_command_charts_and_names_the_cheapest(tmp_path: Path, library: Path) -> None:
     out = tmp_path / "study"
