@@ -44,15 +44,19 @@ def fixed_steps(case: Path, steps: int, delta_t: float) -> None:
 
 
 def append(name: str, rows: list[dict]) -> Path:
-    """Append rows (with date and host) to benchmarks/results/NAME.csv."""
+    """Append rows (with date and host) to benchmarks/results/NAME.csv; a row with a column the file
+    does not have yet rewrites the file with the new header (older rows leave that column empty)."""
     RESULTS_DIR.mkdir(exist_ok=True)
     path = RESULTS_DIR / f"{name}.csv"
     stamp = {"date": datetime.date.today().isoformat(), "host": platform.node()}
     rows = [{**stamp, **row} for row in rows]
-    new = not path.exists()
-    with open(path, "a", newline="") as stream:
-        writer = csv.DictWriter(stream, list(rows[0]))
-        if new:
-            writer.writeheader()
-        writer.writerows(rows)
+    old: list[dict] = []
+    if path.exists():
+        with open(path, newline="") as stream:
+            old = list(csv.DictReader(stream))
+    columns = list(dict.fromkeys([*(old[0] if old else {}), *(k for row in rows for k in row)]))
+    with open(path, "w", newline="") as stream:
+        writer = csv.DictWriter(stream, columns, restval="")
+        writer.writeheader()
+        writer.writerows([*old, *rows])
     return path

@@ -1,6 +1,6 @@
 """Benchmark 3: speed-up on 2 MPI ranks for a case of 20k cells or more.
 
-    python benchmarks/parallel_speedup.py [--cell-size 0.002] [--steps 300] [--repeats 3]
+    python benchmarks/parallel_speedup.py [--cell-size 0.002] [--steps 300] [--repeats 3] [--split x|y|scotch]
 
 Case II at 2 mm cells (22,752 cells) takes the same fixed number of time steps from rest, serial and
 on 2 ranks (decomposePar along x, mpirun as root); the medians and their ratio are printed and
@@ -22,12 +22,20 @@ from _common import append, edit, fixed_steps, foam, render
 from foampile.openfoam.files import cell_count
 
 
+# decomposeParDict entries per way of cutting the box in two.
+SPLITS = {"x": {"method": "simple", "simpleCoeffs.n": "(2 1 1)"},
+          "y": {"method": "simple", "simpleCoeffs.n": "(1 2 1)"},
+          "scotch": {"method": "scotch"}}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cell-size", type=float, default=0.002)
     parser.add_argument("--steps", type=int, default=300)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--delta-t", type=float, default=4e-4)
+    parser.add_argument("--split", choices=sorted(SPLITS), default="x",
+                        help="how the box is cut in two: along x (foampile's), along y, or by scotch")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         base = render(Path(tmp) / "base", "case-ii", [f"numerics.cell_size={args.cell_size}"])
@@ -45,11 +53,12 @@ def main() -> None:
                 if ranks == 1:
                     walls.append(foam(case, "interFoam"))
                 else:
-                    edit(case, "system/decomposeParDict", {"numberOfSubdomains": 2, "simpleCoeffs.n": "(2 1 1)"})
+                    edit(case, "system/decomposeParDict", {"numberOfSubdomains": 2, **SPLITS[args.split]})
                     foam(case, "decomposePar")
                     walls.append(foam(case, "mpirun", "-np", "2", "interFoam", "-parallel", log="log.interFoam"))
             medians[ranks] = statistics.median(walls)
-            rows.append({"cells": cells, "steps": args.steps, "ranks": ranks, "median_wall_s": round(medians[ranks], 3),
+            rows.append({"cells": cells, "steps": args.steps, "ranks": ranks, "split": args.split,
+                         "median_wall_s": round(medians[ranks], 3),
                          "walls_s": " ".join(f"{w:.2f}" for w in walls)})
             print(rows[-1], flush=True)
     speedup = medians[1] / medians[2]
