@@ -1,6 +1,6 @@
 """Benchmark 3: speed-up on 2 MPI ranks for a case of 20k cells or more.
 
-    python benchmarks/parallel_speedup.py [--cell-size 0.002] [--steps 300] [--repeats 3] [--split x|y|scotch]
+    python benchmarks/parallel_speedup.py [--cell-size 0.002] [--steps 300] [--repeats 3] [--split x|y]
 
 Case II at 2 mm cells (22,752 cells) takes the same fixed number of time steps from rest, serial and
 on 2 ranks (decomposePar along x, mpirun as root); the medians and their ratio are printed and
@@ -22,10 +22,10 @@ from _common import append, edit, fixed_steps, foam, render
 from foampile.openfoam.files import cell_count
 
 
-# decomposeParDict entries per way of cutting the box in two.
+# decomposeParDict entries per way of cutting the box in two (Debian's OpenFOAM is built without
+# scotch: its decomposition exits in dummyScotchDecomp).
 SPLITS = {"x": {"method": "simple", "simpleCoeffs.n": "(2 1 1)"},
-          "y": {"method": "simple", "simpleCoeffs.n": "(1 2 1)"},
-          "scotch": {"method": "scotch"}}
+          "y": {"method": "simple", "simpleCoeffs.n": "(1 2 1)"}}
 
 
 def main() -> None:
@@ -35,7 +35,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--delta-t", type=float, default=4e-4)
     parser.add_argument("--split", choices=sorted(SPLITS), default="x",
-                        help="how the box is cut in two: along x (foampile's), along y, or by scotch")
+                        help="how the box is cut in two: along x (foampile's) or along y")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         base = render(Path(tmp) / "base", "case-ii", [f"numerics.cell_size={args.cell_size}"])
