@@ -41,7 +41,7 @@ def before(scene_args: dict, cell: float) -> list[str]:
     """The old scheme's settings for this scene and cell size."""
     scene = load_scene(scene_args.get("path"), preset=scene_args.get("preset"), overrides=[f"numerics.cell_size={cell}"])
     mesh = mesh_for(scene)
-    cap = 80 * min(mesh.dx, mesh.dy) ** 2 / scene.rheology.viscosity_cap
+    cap = 80 * mesh.smallest_spacing**2 / scene.rheology.viscosity_cap
     return [f"numerics.max_time_step={cap!r}", "numerics.pressure_correctors=3",
             "numerics.max_courant=0.5", "numerics.max_alpha_courant=0.5"]
 

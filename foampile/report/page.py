@@ -14,6 +14,7 @@
 
 from __future__ import annotations
 
+import csv
 import datetime
 import json
 import shutil
@@ -24,7 +25,7 @@ from typing import Any, Callable, Sequence
 from .._version import __version__
 from ..errors import FoampileError
 from ..scene import LAWS
-from ..studies import ASPECT_RATIO, STUDY_CSV, STUDY_JSON, STUDY_PNG, SweepPlan
+from ..studies import ASPECT_RATIO, STUDY_CSV, STUDY_JSON, STUDY_PNG, SweepPlan, setting_label
 from .collection import Collection, Run, load_collection, scene_dict, scene_value
 from .figures import aspect_kind, distinct_measurements, plot_aspect_ratio, plot_final_profiles, plot_history, plot_trend
 from .snapshots import plot_snapshots
@@ -172,8 +173,6 @@ def _percent(value: object) -> str:
 
 def _study_table(study_csv: Path) -> list[list[str]]:
     """What each setting of a study costs and how far it is from the reference: the model-choice table."""
-    import csv
-
     with open(study_csv, newline="") as stream:
         rows = list(csv.DictReader(stream))
     table = [["setting", "status", "cells", "wall time [s]", "cost vs reference", "runout error [%]",
@@ -183,9 +182,7 @@ def _study_table(study_csv: Path) -> list[list[str]]:
                     key=lambda r: float(r["wall_time_s"]), default=None)
     ref_time = float(reference["wall_time_s"]) if reference else None
     for r in rows:
-        setting = f"{1000 * float(r['cell_size_m']):g} mm, Co {float(r['max_courant']):g}"
-        if r.get("variant"):
-            setting += f", {r['variant']}"
+        setting = setting_label(float(r["cell_size_m"]), float(r["max_courant"]), r.get("variant") or "")
         wall = float(r["wall_time_s"]) if r.get("wall_time_s") else None
         table.append([
             setting + (" (reference)" if r is reference else ""), r["status"], r.get("cells") or "",

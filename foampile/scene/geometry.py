@@ -101,16 +101,11 @@ class Mesh:
         return math.pi / self.wedge_half_tan
 
 
-def slot_width(scene: Scene) -> float | None:
-    """W [m] of a slot scene, None for the other kinds."""
-    return scene.geometry.slot_width if scene.geometry.kind == "slot" else None
-
-
 def resolved_slot(scene: Scene) -> bool:
     return scene.geometry.kind == "slot" and scene.geometry.slot_model == "resolved"
 
 
-def box_length(scene: Scene, dx: float | None = None) -> float:
+def box_length(scene: Scene) -> float:
     """The channel's length before snapping to whole cells: domain.length, or the runout estimate x runout_margin."""
     domain = scene.domain
     if domain.length != AUTO:

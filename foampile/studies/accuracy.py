@@ -25,6 +25,12 @@ class StudyRow:
     variant: str = ""  # the other keys varied, e.g. slot_model=wall_friction ("" when none)
 
 
+def setting_label(cell_size_m: float, max_courant: float, variant: str = "") -> str:
+    """``5 mm, Co 0.25`` (``, slot_model=wall_friction`` when another key is varied): one setting of a
+    study, as its chart and the report's table name it."""
+    return f"{cell_size_m * 1000:g} mm, Co {max_courant:g}" + (f", {variant}" if variant else "")
+
+
 def profile_l1_distance(x: np.ndarray, h: np.ndarray, x_ref: np.ndarray, h_ref: np.ndarray) -> float:
     """Integral of |h - h_ref| over the reference profile's area: 0 for the same deposit."""
     on_ref = np.interp(x_ref, x, h, right=0.0)

@@ -6,7 +6,7 @@ from pathlib import Path
 from typing import Sequence
 
 from ..results.figures import pyplot
-from .accuracy import StudyRow, worst_error
+from .accuracy import StudyRow, setting_label, worst_error
 
 
 def plot_study(
@@ -29,8 +29,7 @@ def plot_study(
     ax.plot([r.wall_time_s for r in front], [max(worst_error(r), floor) for r in front], "k--", lw=1,
             label="Pareto front (worst of the three)")
     for r in compared:
-        label = f"{r.cell_size_m * 1000:g} mm, Co {r.max_courant:g}" + (f", {r.variant}" if r.variant else "")
-        ax.annotate(label, (r.wall_time_s, max(worst_error(r), floor)),
+        ax.annotate(setting_label(r.cell_size_m, r.max_courant, r.variant), (r.wall_time_s, max(worst_error(r), floor)),
                     fontsize=6, xytext=(3, 3), textcoords="offset points")
     ax.axhline(tolerance, color="C3", lw=1, ls=":", label=f"tolerance {100 * tolerance:g} %")
     if choice:
@@ -40,8 +39,7 @@ def plot_study(
     ax.set_yscale("log")
     ax.set_xlabel("wall time to rest [s] (serial)")
     ax.set_ylabel("relative error against the reference")
-    variant = f", {reference.variant}" if reference.variant else ""
-    ax.set_title(f"{title}: reference {reference.cell_size_m * 1000:g} mm, Co {reference.max_courant:g}{variant}"
+    ax.set_title(f"{title}: reference {setting_label(reference.cell_size_m, reference.max_courant, reference.variant)}"
                  f" ({reference.wall_time_s:.0f} s)", fontsize=10)
     ax.legend(fontsize=7)
     fig.tight_layout()
