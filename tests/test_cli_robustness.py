@@ -33,7 +33,6 @@ from hypothesis import strategies as st
 
 from foampile.case import read_case, write_case
 from foampile.cli import main
-from foampile.openfoam import files
 from foampile.openfoam.install import OpenFOAMInstall
 from foampile.results import post_process
 from foampile.run import Status
@@ -41,6 +40,7 @@ from foampile.run.record import RunRecord, write_run_record
 from foampile.scene import load_scene, scene_to_toml
 from foampile.studies import Axis, Base, SweepPlan, parse_vary
 from foampile.studies.grid import build_grid
+from support.foam import nonuniform_list
 
 LIBRARY = Path("/nonexistent/libfoampile.so")
 TINY = ["numerics.cell_size=0.01"]  # Case I at 10 mm: 540 cells
@@ -68,7 +68,7 @@ def _ran_case(case: Path) -> None:
     (case / TIME).mkdir()
     text = (case / "0" / "alpha.grains").read_text()
     text = text.replace("internalField   uniform 0;",
-                        "internalField   " + files.nonuniform_list("scalar", [f"{a:g}" for a in alpha]) + ";")
+                        "internalField   " + nonuniform_list("scalar", [f"{a:g}" for a in alpha]) + ";")
     assert "nonuniform" in text
     (case / TIME / "alpha.grains").write_text(text)
     for name in ("U", "p_rgh"):

@@ -24,8 +24,8 @@ from pathlib import Path
 
 from ..errors import FoampileError
 from ..resources import openfoam_src_dir
-from .files import MakeOptions, expand_make_variables, parse_make_files, parse_make_options
 from .install import debian_package_version
+from .wmake import MakeOptions, expand_make_variables, parse_make_files, parse_make_options
 
 HEADERS_DIRNAME = "openfoam-v1912-src"
 """The headers cache's folder below ``cache_root()``; named after the version its headers are."""

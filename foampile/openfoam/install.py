@@ -16,7 +16,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import FoampileError
-from .files import installation_version
 
 OPENFOAM_PROJECT_DIR = Path("/usr/share/openfoam")
 """Where Debian puts OpenFOAM's ``etc`` tree; every tool reads ``etc/controlDict`` below it."""
@@ -104,6 +103,16 @@ def _solver_present() -> bool:
     # the package is installed.
     return shutil.which(SOLVER) is not None or (OPENFOAM_BIN_DIR / SOLVER).is_file()
 
+
+
+def installation_version(project_dir: Path) -> str | None:
+    """The ``WM_PROJECT_VERSION`` an installation's own ``etc/bashrc`` exports (e.g. ``v1912``)."""
+    try:
+        text = (Path(project_dir) / "etc" / "bashrc").read_text(errors="replace")
+    except OSError:
+        return None
+    match = re.search(r"^\s*export\s+WM_PROJECT_VERSION=(\S+)", text, re.MULTILINE)
+    return match.group(1).strip("'\"") if match else None
 
 def find_openfoam() -> OpenFOAMInstall | None:
     """The OpenFOAM installation, or None when the solver or its ``etc`` tree is missing."""

@@ -41,7 +41,7 @@ class ToolFailed(FoampileError):
         )
 
 
-def _die_with_parent() -> None:
+def die_with_parent() -> None:
     """In the child, before exec: ask Linux to send SIGTERM when foampile dies, even by SIGKILL,
     so that no solver is left running without anyone to read it."""
     PR_SET_PDEATHSIG = 1
@@ -77,7 +77,7 @@ def run_tool(
             text=True,
             bufsize=1,
             start_new_session=True,
-            preexec_fn=_die_with_parent,
+            preexec_fn=die_with_parent,
         )
         try:
             assert process.stdout is not None
@@ -92,17 +92,6 @@ def run_tool(
     if code != 0:
         raise ToolFailed(args[0], code, log_path)
     return time.monotonic() - started
-
-
-def start_tool(case_dir: Path, args: list[str], log_name: str | None = None) -> subprocess.Popen[bytes]:
-    """A tool in the background, its output to ``log.<tool>``: for a caller that watches the case
-    while the tool runs (and stops it with ``stop``)."""
-    case_dir = Path(case_dir)
-    with open(case_dir / (log_name or f"log.{args[0]}"), "w") as log:
-        return subprocess.Popen(
-            args, cwd=case_dir, env=tool_env(case_dir), stdout=log, stderr=subprocess.STDOUT,
-            stdin=subprocess.DEVNULL, start_new_session=True, preexec_fn=_die_with_parent,
-        )
 
 
 def stop(process: subprocess.Popen) -> None:

@@ -66,13 +66,11 @@ def set_aside_incomplete_times(case_dir: Path, report: Callable[[str], None]) ->
 
 def _decompose(case_dir: Path, ranks: int, report: Callable[[str], None]) -> float:
     """Cut the case into ``ranks`` pieces along x, unless it already is."""
-    processors = sorted(case_dir.glob("processor[0-9]*"))
-    if len(processors) == ranks:
+    pieces = files.processor_count(case_dir)
+    if pieces == ranks:
         return 0.0
-    if processors:
-        raise FoampileError(
-            f"{case_dir} is decomposed for {len(processors)} ranks: run it with --np {len(processors)}"
-        )
+    if pieces:
+        raise FoampileError(f"{case_dir} is decomposed for {pieces} ranks: run it with --np {pieces}")
     report(f"decomposePar: cutting the box into {ranks} pieces")
     started = time.monotonic()
     files.set_entries(case_dir / "system" / "decomposeParDict",
@@ -133,20 +131,20 @@ def _run(
 
     tools: dict[str, float] = {}
     started = time.monotonic()
-    if not (case_dir / "constant" / "polyMesh" / "owner").is_file():
+    if not files.has_mesh(case_dir):
         report("blockMesh: meshing the box")
         tools["blockMesh"] = run_tool(case_dir, ["blockMesh"])
     set_aside_incomplete_times(case_dir, report)
     written = [float(t) for t in files.written_times(case_dir)]
-    if written == [0.0] and not (case_dir / "processor0").is_dir():
+    if written == [0.0] and not files.processor_count(case_dir):
         report("setFields: filling the pile")
         tools["setFields"] = run_tool(case_dir, ["setFields"])
     else:
         report(f"interFoam: continuing from t = {written[-1]:g} s")
     if ranks > 1:
         tools["decomposePar"] = _decompose(case_dir, ranks, report)
-    elif (case_dir / "processor0").is_dir():
-        raise FoampileError(f"{case_dir} is decomposed: run it with --np {len(list(case_dir.glob('processor[0-9]*')))}")
+    elif pieces := files.processor_count(case_dir):
+        raise FoampileError(f"{case_dir} is decomposed: run it with --np {pieces}")
 
     numerics = resolved.scene.numerics
     progress = Progress(time=written[-1] if written else 0.0)

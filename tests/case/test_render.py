@@ -9,7 +9,7 @@ import pytest
 
 from foampile.case import read_case, render_case, write_case
 from foampile.errors import FoampileError
-from foampile.openfoam.files import parse_dictionary_text
+from support.foam import parse_dictionary_text
 from foampile.scene import load_scene, mesh_for, resolve
 
 LIBRARY = Path("/cache/lib/libfoampile.so")

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from foampile.case import render_case
-from foampile.openfoam.files import parse_dictionary_text
+from support.foam import parse_dictionary_text
 from foampile.scene import load_scene, resolve
 
 LIBRARY = Path("/cache/lib/libfoampile.so")

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from foampile.openfoam import build as native
+from foampile.openfoam import build as native, wmake
 from foampile.errors import FoampileError
 
 MAKE_FILES = """\
@@ -84,7 +84,7 @@ def cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
 
 
 def test_parse_make_files_expands_variables_and_drops_comments(src_tree: Path) -> None:
-    parsed = native.parse_make_files(src_tree / "Make" / "files")
+    parsed = wmake.parse_make_files(src_tree / "Make" / "files")
     assert parsed.library == "libfoampile"
     assert parsed.sources == (
         "viscosityModels/First/First.C",
@@ -97,18 +97,18 @@ def test_parse_make_files_without_lib_is_an_error(tmp_path: Path) -> None:
     files = tmp_path / "files"
     files.write_text("a.C\nEXE = $(FOAM_APPBIN)/thing\n")
     with pytest.raises(FoampileError, match="LIB"):
-        native.parse_make_files(files)
+        wmake.parse_make_files(files)
 
 
 def test_parse_make_files_rejects_non_sources(tmp_path: Path) -> None:
     files = tmp_path / "files"
     files.write_text("a.C\nnotes.txt\nLIB = libx\n")
     with pytest.raises(FoampileError, match="notes.txt"):
-        native.parse_make_files(files)
+        wmake.parse_make_files(files)
 
 
 def test_parse_make_options(src_tree: Path) -> None:
-    options = native.parse_make_options(src_tree / "Make" / "options")
+    options = wmake.parse_make_options(src_tree / "Make" / "options")
     assert options.includes == (
         "$(LIB_SRC)/finiteVolume/lnInclude",
         "$(LIB_SRC)/meshTools/lnInclude",
@@ -123,7 +123,7 @@ def test_parse_make_options_rejects_unknown_link_entries(tmp_path: Path) -> None
     options = tmp_path / "options"
     options.write_text("LIB_LIBS = -lfiniteVolume $(FOAM_LIBBIN)/libthing.o\n")
     with pytest.raises(FoampileError, match="libthing"):
-        native.parse_make_options(options)
+        wmake.parse_make_options(options)
 
 
 def test_resolve_include(tmp_path: Path) -> None:

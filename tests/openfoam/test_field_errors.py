@@ -11,6 +11,7 @@ import pytest
 
 from foampile.errors import FoampileError
 from foampile.openfoam import files
+from support.foam import foam_file, nonuniform_list
 
 ALPHA = "alpha.grains"
 
@@ -19,12 +20,12 @@ def field(case: Path, text_of_internal_field: str, name: str = ALPHA) -> Path:
     body = f"dimensions [0 0 0 0 0 0 0];\ninternalField {text_of_internal_field};\nboundaryField\n{{\n}}\n"
     path = case / "0.1" / name
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(files.foam_file("volScalarField", name, body))
+    path.write_text(foam_file("volScalarField", name, body))
     return path
 
 
 def test_a_good_field_is_read(tmp_path: Path) -> None:
-    field(tmp_path, files.nonuniform_list("scalar", ["0", "1", "0.5"]))
+    field(tmp_path, nonuniform_list("scalar", ["0", "1", "0.5"]))
     np.testing.assert_array_equal(files.read_scalar(tmp_path, "0.1", ALPHA), [0, 1, 0.5])
 
 
@@ -49,12 +50,6 @@ def test_an_empty_or_binary_field_is_one_line(tmp_path: Path, content: str) -> N
     path.write_text(content)
     with pytest.raises(FoampileError, match=f"^{path} is not a readable OpenFOAM vector field at t = 0.1"):
         files.read_vector(tmp_path, "0.1", "U")
-
-
-def test_a_missing_mesh_is_one_line(tmp_path: Path) -> None:
-    with pytest.raises(FoampileError) as error:
-        files.cell_centres(tmp_path)
-    assert str(error.value).startswith(f"{tmp_path / 'constant' / 'polyMesh'} is not a readable OpenFOAM mesh (No ")
 
 
 def test_fluidfoams_sys_exit_becomes_an_error_with_what_it_printed(tmp_path: Path,

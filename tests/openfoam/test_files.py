@@ -16,6 +16,7 @@ import pytest
 
 from foampile.errors import FoampileError
 from foampile.openfoam import files
+from support.foam import foam_file, patch_values
 
 FIXTURES = Path(__file__).resolve().parent / "fixtures"
 RESTARTED = FIXTURES / "restarted"
@@ -87,10 +88,10 @@ def test_headers_classes_and_the_cell_count() -> None:
 def test_fields_and_patch_values() -> None:
     u = files.read_vector(RESTARTED, "0.04", "U")
     assert u.shape == (540, 3) and np.abs(u).max() > 0.1
-    floor = files.patch_values(RESTARTED, "0.04", "U", "floor")  # navierSlip writes its value
+    floor = patch_values(RESTARTED, "0.04", "U", "floor")  # navierSlip writes its value
     assert floor.shape == (45, 3) and np.abs(floor[:, 1]).max() == 0.0
     with pytest.raises(FoampileError, match="has no patch sideways"):
-        files.patch_values(RESTARTED, "0.04", "U", "sideways")
+        patch_values(RESTARTED, "0.04", "U", "sideways")
     alpha = files.read_scalar(RESTARTED, "0.04", "alpha.grains")
     assert alpha.sum() * 0.01 * 0.01 == pytest.approx(0.02, rel=1e-3)  # the pile's L x H
 
@@ -98,7 +99,7 @@ def test_fields_and_patch_values() -> None:
 def test_the_inline_form_of_small_patches_is_read(tmp_path: Path) -> None:
     # OpenFOAM writes patches of a few faces on one line; fluidfoam returns nothing for them.
     (tmp_path / "0").mkdir()
-    (tmp_path / "0" / "U").write_text(files.foam_file("volVectorField", "U", """
+    (tmp_path / "0" / "U").write_text(foam_file("volVectorField", "U", """
 dimensions [0 1 -1 0 0 0 0];
 internalField uniform (0 0 0);
 boundaryField
@@ -107,13 +108,13 @@ boundaryField
     top { type fixedValue; value uniform (2 0 0); }
 }
 """))
-    np.testing.assert_array_equal(files.patch_values(tmp_path, "0", "U", "lid"), [[1, 0, 0], [1.5, 0, 0]])
-    np.testing.assert_array_equal(files.patch_values(tmp_path, "0", "U", "top"), [[2, 0, 0]])
+    np.testing.assert_array_equal(patch_values(tmp_path, "0", "U", "lid"), [[1, 0, 0], [1.5, 0, 0]])
+    np.testing.assert_array_equal(patch_values(tmp_path, "0", "U", "top"), [[2, 0, 0]])
 
 
 def test_entries_are_set_and_read_back(tmp_path: Path) -> None:
     path = tmp_path / "decomposeParDict"
-    path.write_text(files.foam_file("dictionary", "decomposeParDict", """
+    path.write_text(foam_file("dictionary", "decomposeParDict", """
 numberOfSubdomains 2;
 method simple;
 simpleCoeffs { n (2 1 1); delta 0.001; }

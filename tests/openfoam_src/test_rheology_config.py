@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from foampile.case import render_case
-from foampile.openfoam.files import parse_dictionary_text
+from support.foam import parse_dictionary_text
 from foampile.scene import resolve
 from foampile.errors import ConfigError
 from foampile.scene import MU_I_PRESETS, describe_keys, load_scene

@@ -33,7 +33,7 @@ import pytest
 
 from foampile.case import ALPHA_FIELD, render_case
 from foampile.openfoam import files
-from foampile.openfoam.files import foam_file
+from support.foam import foam_file
 from foampile.scene import GRAVITY, load_scene, resolve
 from support.verification import Channel, Layer, cell_centres, run_tools, solution_times, write_channel
 

@@ -14,7 +14,7 @@ import pytest
 from foampile.case import write_case
 from foampile.cli import main
 from foampile.errors import FoampileError
-from foampile.openfoam.files import set_internal_field
+from support.foam import set_internal_field
 from foampile.results import post_process
 from foampile.run import RunFailed, run_case
 from foampile.scene import load_scene

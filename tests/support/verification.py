@@ -31,9 +31,11 @@ import numpy as np
 from foampile.case import ALPHA_FIELD, read_case, render_case, write_case
 from foampile.errors import FoampileError
 from foampile.openfoam import files
-from foampile.openfoam.files import foam_file, foam_number as num, nonuniform_list
-from foampile.openfoam.tools import log_tail, run_tool, start_tool, stop
+from foampile.openfoam.files import foam_number as num
+from foampile.openfoam.tools import log_tail, run_tool, stop
 from foampile.scene import GRAVITY, Mesh, Scene, resolve
+
+from .foam import foam_file, mesh_cell_centres, nonuniform_list, patch_values, set_internal_field, start_tool
 
 # The files a verification case takes from the product's templates.
 PHYSICS_FILES = (
@@ -301,7 +303,7 @@ class Profile:
 
 def read_layer_profiles(case: Path, ch: Channel, time_name: str) -> list[Profile]:
     """Each layer's profile at ``time_name``."""
-    y = files.cell_centres(case)[:, 1]
+    y = mesh_cell_centres(case)[:, 1]
     u = files.read_vector(case, time_name, "U")[:, 0]
     p = files.read_scalar(case, time_name, "p")
     nu = files.read_scalar(case, time_name, "nu1")
@@ -314,7 +316,7 @@ def read_layer_profiles(case: Path, ch: Channel, time_name: str) -> list[Profile
         return values[k * n : (k + 1) * n].reshape(ch.cells, ch.columns).mean(axis=1)
 
     def patch(name: str, field: str, component: int | None) -> float:
-        values = files.patch_values(case, time_name, field, name)
+        values = patch_values(case, time_name, field, name)
         return float(np.mean(values if component is None else values[:, component]))
 
     return [
@@ -410,5 +412,5 @@ def heap_alpha(heap: Heap, mesh: Mesh, samples: int = 16) -> np.ndarray:
 def write_heap(case: Path, scene: Scene, library: Path, heap: Heap) -> Path:
     """The scene's collapse case with the heap in place of the rectangle (run it without setFields)."""
     case = write_case(scene, Path(case), library)
-    files.set_internal_field(case / "0" / ALPHA_FIELD, "scalar", heap_alpha(heap, read_case(case).mesh))
+    set_internal_field(case / "0" / ALPHA_FIELD, "scalar", heap_alpha(heap, read_case(case).mesh))
     return case

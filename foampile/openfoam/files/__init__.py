@@ -1,0 +1,32 @@
+"""The one place that reads and writes OpenFOAM's files: every other module goes through here.
+
+Callers use the package as one namespace (``from ..openfoam import files``; ``files.written_times``).
+Its modules, one concern each (as foamlib keeps parsing, serialisation and I/O apart):
+
+- ``dictionaries``: dictionary files, edited or read through PyFoam's ``ParsedParameterFile``, the
+  FoamFile header, the numbers as OpenFOAM reads them, and whole-or-nothing writes of any text.
+- ``fields``: cell fields, read through fluidfoam (serial and decomposed cases alike), checked
+  against the mesh's size.
+- ``layout``: where a case keeps what: its written times, processor folders and mesh, whether a
+  time folder was written whole.
+- ``logs``: the solver's log lines foampile reads and the ``grainsAtRest`` function object's table,
+  across restart segments.
+
+wmake's ``Make/files`` and ``Make/options`` are read beside their only user, ``openfoam/wmake.py``.
+"""
+
+from .dictionaries import case_libraries, foam_number, read_dictionary, read_header, set_entries, write_text
+from .fields import field_classes, read_cell_fields, read_scalar, read_vector
+from .layout import (
+    cell_count, data_root, has_mesh, processor_count, processor_roots, time_folder_complete, time_value,
+    written_times,
+)
+from .logs import GRAINS_AT_REST, GRAINS_AT_REST_COLUMNS, LogLine, parse_log_line, read_grains_at_rest, solver_iterations
+
+__all__ = [
+    "GRAINS_AT_REST", "GRAINS_AT_REST_COLUMNS", "LogLine", "case_libraries", "cell_count",
+    "data_root", "field_classes", "foam_number", "has_mesh", "parse_log_line",
+    "processor_count", "processor_roots", "read_cell_fields", "read_dictionary", "read_grains_at_rest",
+    "read_header", "read_scalar", "read_vector", "set_entries", "solver_iterations", "time_folder_complete",
+    "time_value", "write_text", "written_times",
+]

@@ -1,0 +1,76 @@
+"""OpenFOAM dictionaries: read and edited through PyFoam, and any text written whole.
+
+PyFoam's ``ParsedParameterFile`` rewrites a whole file when it writes one (comments are lost, the
+layout is its own), so it is used for edits of a few entries, never to render a case: the case
+layer renders the jinja2 templates, and ``write_text`` puts them on disk.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Mapping
+
+from ...atomic import write_atomically
+from ...errors import FoampileError
+
+
+def foam_number(value: float) -> str:
+    """A number as OpenFOAM reads it, exactly (numpy 2's repr of its scalars would not do)."""
+    return repr(float(value))
+
+
+def write_text(path: Path, text: str) -> None:
+    """Write a file in one step (a temporary file renamed into place), so that a solver polling it
+    (runTimeModifiable) never reads half of it."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_atomically(path, lambda partial: partial.write_text(text))
+
+
+def _parsed(path: Path, **options: Any) -> Any:
+    from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile  # slow to import
+
+    if not path.is_file():
+        raise FoampileError(f"{path} does not exist")
+    try:
+        return ParsedParameterFile(str(path), **options)
+    except Exception as error:  # PyFoam raises its own parse errors (and sometimes plain ones)
+        raise FoampileError(f"{path} is not a readable OpenFOAM dictionary: {str(error).splitlines()[0]}") from None
+
+
+def read_dictionary(path: Path, *, whole_lists: bool = False) -> dict[str, Any]:
+    """A dictionary file's entries as plain Python values.
+
+    Lists of more than ten values (a field's) are left as text unless ``whole_lists``: parsing
+    them is slow, and most readers want the entries around them.
+    """
+    options = {} if whole_lists else {"listLengthUnparsed": 10}
+    return dict(_parsed(Path(path), **options).content)
+
+
+def set_entries(path: Path, entries: Mapping[str, Any]) -> None:
+    """Set entries (``"simpleCoeffs.n"`` names a sub-dictionary's entry) and write the file back whole."""
+    path = Path(path)
+    parsed = _parsed(path)
+    for dotted, value in entries.items():
+        *parents, key = dotted.split(".")
+        table = parsed
+        for part in parents:
+            table = table[part]
+        table[key] = value
+    write_text(path, str(parsed))
+
+
+def read_header(path: Path) -> dict[str, Any]:
+    """The FoamFile header of any OpenFOAM file (class, object, note, ...), without reading the rest."""
+    from PyFoam.RunDictionary.ParsedParameterFile import ParsedFileHeader
+
+    try:
+        return dict(ParsedFileHeader(str(path)).header)
+    except Exception:
+        raise FoampileError(f"{path} has no readable FoamFile header") from None
+
+
+def case_libraries(case: Path) -> list[str]:
+    """The libraries a case's controlDict loads (``libs``), as written."""
+    libs = read_dictionary(Path(case) / "system" / "controlDict").get("libs", [])
+    return [str(lib).strip('"') for lib in libs]
