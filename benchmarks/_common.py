@@ -23,7 +23,8 @@ RESULTS_DIR = Path(__file__).resolve().parent / "results"
 
 
 def render(case: Path, preset: str, overrides: Iterable[str] = ()) -> Path:
-    return write_case(load_scene(preset=preset, overrides=list(overrides)), case, library_path(report=lambda m: None))
+    write_case(load_scene(preset=preset, overrides=list(overrides)), case, library_path(report=lambda m: None))
+    return case
 
 
 def foam(case: Path, *args: str, log: str | None = None) -> float:

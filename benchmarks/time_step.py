@@ -48,7 +48,8 @@ def before(scene_args: dict, cell: float) -> list[str]:
 
 def run(root: Path, name: str, scene_args: dict, overrides: list[str]) -> dict:
     scene = load_scene(scene_args.get("path"), preset=scene_args.get("preset"), overrides=overrides)
-    case = write_case(scene, root / name, library_path(report=lambda m: None))
+    case = root / name
+    write_case(scene, case, library_path(report=lambda m: None))
     with open(os.devnull, "w") as quiet:
         try:
             record = run_case(case, report=lambda m: None, progress_stream=quiet)

@@ -82,7 +82,8 @@ def workspace(tmp_path_factory: pytest.TempPathFactory) -> Path:
     root = tmp_path_factory.mktemp("workspace")
     scene = load_scene(preset="case-i", overrides=TINY)
     (root / "scene.toml").write_text(scene_to_toml(scene))
-    case = write_case(scene, root / CASE, LIBRARY)
+    case = root / CASE
+    write_case(scene, case, LIBRARY)
     _ran_case(case)
     post_process(case, report=lambda message: None)
     sweep = root / SWEEP

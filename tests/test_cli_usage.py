@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from foampile import cli
+from foampile.cli import commands
 from foampile.cli import build_parser, main
 from foampile.errors import FoampileWarning
 
@@ -153,7 +153,7 @@ def test_an_os_error_is_one_line_naming_the_file(capsys: pytest.CaptureFixture[s
     def fails(args: argparse.Namespace) -> int:
         raise error
 
-    monkeypatch.setattr(cli, "cmd_keys", fails)
+    monkeypatch.setattr(commands, "cmd_keys", fails)
     code, _, err = run(capsys, "keys")
     assert code == 2 and one_error_line(err) == line
 
@@ -182,7 +182,7 @@ def test_warnings_are_one_line_each(capsys: pytest.CaptureFixture[str], monkeypa
         warnings.warn("No artists with labels found", UserWarning)
         return 0
 
-    monkeypatch.setattr(cli, "cmd_keys", warns)
+    monkeypatch.setattr(commands, "cmd_keys", warns)
     shown = warnings.showwarning
     code, _, err = run(capsys, "keys")
     assert code == 0

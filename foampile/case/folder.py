@@ -86,8 +86,9 @@ def check_memory(scene: Scene) -> None:
         )
 
 
-def write_case(scene: Scene, case_dir: Path, library: Path, *, force: bool = False) -> Path:
-    """Resolve the scene and render its case into ``case_dir``.
+def write_case(scene: Scene, case_dir: Path, library: Path, *, force: bool = False) -> ResolvedScene:
+    """Resolve the scene, render its case into ``case_dir``, and return the resolved scene (what
+    ``read_case`` will read back from the case).
 
     An existing folder is refused unless it is empty, or a foampile case and ``force`` is given
     (and no other foampile process works in it): nothing else is ever replaced, and the old case
@@ -96,7 +97,8 @@ def write_case(scene: Scene, case_dir: Path, library: Path, *, force: bool = Fal
     check_memory(scene)
     case_dir = Path(case_dir)
     check_target(case_dir, force)
-    files = render_case(resolve(scene), library)
+    resolved = resolve(scene)
+    files = render_case(resolved, library)
     case_dir.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{case_dir.name}.", dir=case_dir.parent))
     try:
@@ -120,7 +122,7 @@ def write_case(scene: Scene, case_dir: Path, library: Path, *, force: bool = Fal
     finally:
         if staging.exists():
             shutil.rmtree(staging)
-    return case_dir
+    return resolved
 
 
 def is_case(folder: Path) -> bool:

@@ -100,6 +100,18 @@ class Mesh:
         """Volume of a whole revolution over the wedge's: pi / tan(wedge/2) (exact for flat-faced cells)."""
         return math.pi / self.wedge_half_tan
 
+    def describe(self, kind: str) -> str:
+        """The box and its cells in words, for a scene of ``kind`` (geometry.kind):
+        ``0.448 x 0.116 m box, 112 x 29 = 3248 cells of 4 mm``."""
+        if self.is_wedge:
+            box = f"a {self.wedge_angle:g} deg wedge of {self.length:.3g} m radius x {self.height:.3g} m (axisymmetric),"
+        elif self.nz > 1:
+            box = f"{self.length:.3g} x {self.height:.3g} x {self.thickness:.3g} m box (half of a {kind}),"
+        else:
+            box = f"{self.length:.3g} x {self.height:.3g} m box" + (" (slot, wall_friction)," if kind == "slot" else ",")
+        across = f" x {self.nz}" if self.nz > 1 else ""
+        return f"{box} {self.nx} x {self.ny}{across} = {self.cells} cells of {self.dx * 1000:.3g} mm"
+
 
 def resolved_slot(scene: Scene) -> bool:
     return scene.geometry.kind == "slot" and scene.geometry.slot_model == "resolved"

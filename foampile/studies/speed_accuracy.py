@@ -23,12 +23,12 @@ from pathlib import Path
 from typing import Callable, Sequence
 
 from ..case import read_case
-from ..errors import FoampileError
+from ..errors import ConfigError, FoampileError
 from ..results import read_profiles
 from ..run import Status
 from .accuracy import StudyRow, cheapest_within, pareto_front, profile_l1_distance, worst_error
 from .chart import plot_study
-from .grid import Axis, Base, Point
+from .grid import ASPECT_RATIO, Axis, Base, Point
 from .plan import SweepPlan, prepare_cases
 from .table import RESULTS_FILE, format_result, write_results_csv
 from .worker import CaseResult, read_result, run_one_case
@@ -36,6 +36,19 @@ from .worker import CaseResult, read_result, run_one_case
 STUDY_CSV = "study.csv"
 STUDY_PNG = "study.png"
 STUDY_JSON = "study.json"
+# A study sets these itself (its cell sizes and Courant numbers), and compares one scene: they are
+# no variant of it.
+NOT_VARIANTS = (ASPECT_RATIO, "numerics.cell_size", "numerics.max_courant", "numerics.max_alpha_courant")
+
+
+def check_variants(keys: Sequence[str]) -> None:
+    """Refuse a key a study may not vary (``NOT_VARIANTS``), or one given twice."""
+    for key in keys:
+        if key in NOT_VARIANTS:
+            raise ConfigError(f"--vary {key}: not in a study (its cell sizes and Courant numbers have options"
+                              " of their own, and it compares one scene); use `foampile sweep`")
+    if len(set(keys)) != len(keys):
+        raise ConfigError("--vary: the same key is given twice")
 
 
 @dataclass(frozen=True)
@@ -83,6 +96,8 @@ def run_study(
     The study folder is a sweep folder (sweep.json, sweep.csv, one case per setting), so that
     `foampile report` shows its cases like any sweep's, and a rerun continues where it stopped.
     """
+    for setting in settings:
+        check_variants([key for key, _ in setting.variant])
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     ordered = sorted(settings, key=lambda s: (-s.cell_size, -s.max_courant, s.rank))
@@ -174,6 +189,7 @@ def settings_grid(
     cell_sizes: Sequence[float], max_courants: Sequence[float], variants: Sequence[Axis] = ()
 ) -> list[Setting]:
     """Every combination of the cell sizes, the Courant numbers and the values of each other varied key."""
+    check_variants([axis.key for axis in variants])
     ranked = [list(enumerate(axis.labels)) for axis in variants]
     settings = []
     for c, k, *picks in itertools.product(cell_sizes, max_courants, *ranked):

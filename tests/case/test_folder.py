@@ -33,7 +33,8 @@ def test_force_refuses_a_folder_that_is_not_a_case_and_keeps_its_contents(tmp_pa
 
 
 def test_force_replaces_a_case_only_once_the_new_one_is_complete(tmp_path: Path) -> None:
-    case = write_case(scene(), tmp_path / "c", LIBRARY)
+    case = tmp_path / "c"
+    write_case(scene(), case, LIBRARY)
     (case / "result").write_text("old run")
     write_case(load_scene(preset="case-ii"), case, LIBRARY, force=True)
     assert read_case(case).name == "case-ii" and not (case / "result").exists()
@@ -41,7 +42,8 @@ def test_force_replaces_a_case_only_once_the_new_one_is_complete(tmp_path: Path)
 
 
 def test_a_stale_replaced_folder_from_an_interrupted_replace_does_not_block(tmp_path: Path) -> None:
-    case = write_case(scene(), tmp_path / "c", LIBRARY)
+    case = tmp_path / "c"
+    write_case(scene(), case, LIBRARY)
     (tmp_path / ".c.replaced").mkdir()  # what an older foampile left when killed mid-replace
     (tmp_path / ".c.replaced" / "keep").write_text("x")
     write_case(scene(), case, LIBRARY, force=True)
@@ -53,7 +55,8 @@ def test_a_stale_replaced_folder_from_an_interrupted_replace_does_not_block(tmp_
 def test_force_onto_a_link_or_a_file_is_one_clear_line(tmp_path: Path, kind: str) -> None:
     target = tmp_path / "c"
     if kind == "symlink to a case":
-        real = write_case(scene(), tmp_path / "real", LIBRARY)
+        real = tmp_path / "real"
+        write_case(scene(), real, LIBRARY)
         target.symlink_to(real)
     elif kind == "dangling symlink":
         target.symlink_to(tmp_path / "nowhere")
@@ -69,13 +72,15 @@ def test_force_onto_a_link_or_a_file_is_one_clear_line(tmp_path: Path, kind: str
 
 def test_an_empty_folder_is_used_without_force(tmp_path: Path) -> None:
     (tmp_path / "c").mkdir()
-    assert read_case(write_case(scene(), tmp_path / "c", LIBRARY)).name == "case-i"
+    resolved = write_case(scene(), tmp_path / "c", LIBRARY)
+    assert read_case(tmp_path / "c") == resolved and resolved.name == "case-i"
 
 
 def test_the_case_follows_the_users_umask(tmp_path: Path) -> None:
     previous = os.umask(0o022)
     try:
-        case = write_case(scene(), tmp_path / "c", LIBRARY)
+        case = tmp_path / "c"
+        write_case(scene(), case, LIBRARY)
     finally:
         os.umask(previous)
     assert stat.S_IMODE(case.stat().st_mode) == 0o755

@@ -26,7 +26,8 @@ def hold(case: Path) -> subprocess.Popen[str]:
 
 
 def test_a_case_in_use_is_refused_naming_the_other_process(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    case = write_case(load_scene(preset="case-i"), tmp_path / "c", LIBRARY)
+    case = tmp_path / "c"
+    write_case(load_scene(preset="case-i"), case, LIBRARY)
     holder = hold(case)
     try:
         with pytest.raises(CaseInUse, match=rf"in use by `foampile run` \(pid {holder.pid} on "):
@@ -43,7 +44,8 @@ def test_a_case_in_use_is_refused_naming_the_other_process(tmp_path: Path, capsy
 
 
 def test_a_lock_left_by_a_killed_process_does_not_block(tmp_path: Path) -> None:
-    case = write_case(load_scene(preset="case-i"), tmp_path / "c", LIBRARY)
+    case = tmp_path / "c"
+    write_case(load_scene(preset="case-i"), case, LIBRARY)
     holder = hold(case)
     os.kill(holder.pid, signal.SIGKILL)
     holder.wait()

@@ -58,7 +58,8 @@ def test_walls_follow_the_scene() -> None:
 
 def test_write_case_refuses_to_overwrite(tmp_path: Path) -> None:
     scene = load_scene(preset="case-ii")
-    case = write_case(scene, tmp_path / "c", LIBRARY)
+    case = tmp_path / "c"
+    write_case(scene, case, LIBRARY)
     assert (case / "Allrun").stat().st_mode & 0o100
     assert read_case(case).scene == scene
     (case / "precious").write_text("result")
@@ -73,7 +74,8 @@ def test_write_case_refuses_to_overwrite(tmp_path: Path) -> None:
 
 def test_saved_scene_toml_reads_back(tmp_path: Path) -> None:
     scene = load_scene(preset="case-i", overrides=["grains.friction_angle=30"])
-    case = write_case(scene, tmp_path / "c", LIBRARY)
+    case = tmp_path / "c"
+    write_case(scene, case, LIBRARY)
     assert load_scene(case / "scene.toml") == scene
     assert json.loads((case / "case.json").read_text())["scene"]["grains"]["friction_angle"] == 30
 
@@ -84,7 +86,8 @@ def test_not_a_case(tmp_path: Path) -> None:
 
 
 def test_a_hand_edited_case_json_with_wrong_types_is_one_line(tmp_path: Path) -> None:
-    case = write_case(load_scene(preset="case-i"), tmp_path / "c", LIBRARY)
+    case = tmp_path / "c"
+    write_case(load_scene(preset="case-i"), case, LIBRARY)
     data = json.loads((case / "case.json").read_text())
     for where, key, value in (("mesh", "nx", "a"), (None, "bulk_alpha", None), ("limits", "max_speed", True)):
         broken = json.loads(json.dumps(data))

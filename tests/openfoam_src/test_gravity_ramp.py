@@ -20,7 +20,8 @@ def test_gravity_ramp_slows_the_start_and_keeps_the_deposit(tmp_path: Path, libr
     results = {}
     for ramp in (0.0, 0.05):
         scene = load_scene(preset="case-i", overrides=["numerics.cell_size=0.01", f"numerics.gravity_ramp={ramp}"])
-        case = write_case(scene, tmp_path / f"ramp{ramp}", library)
+        case = tmp_path / f"ramp{ramp}"
+        write_case(scene, case, library)
         run_case(case, report=lambda m: None)
         results[ramp] = (post_process(case, report=lambda m: None), read_history(case))
     (plain, plain_history), (ramped, ramped_history) = results[0.0], results[0.05]

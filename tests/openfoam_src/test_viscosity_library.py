@@ -35,7 +35,8 @@ CAP = 0.5
 def stepped_case(tmp_path_factory: pytest.TempPathFactory, library: Path) -> Path:
     # A cap below the deep pile's viscosity (about 1 m^2/s) so that both branches are exercised.
     scene = load_scene(preset="case-i", overrides=[*OVERRIDES, "numerics.cell_size=0.01"])
-    case = write_case(scene, tmp_path_factory.mktemp("viscosity") / "c", library)
+    case = tmp_path_factory.mktemp("viscosity") / "c"
+    write_case(scene, case, library)
     set_entries(case / "system" / "controlDict", {"writeControl": "timeStep", "writeInterval": 1,
                                                   "adjustTimeStep": "no", "deltaT": 0.002, "endTime": 0.012})
     for tool in (["blockMesh"], ["setFields"], ["interFoam"], ["postProcess", "-func", "grad(U)"]):

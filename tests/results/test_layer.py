@@ -22,7 +22,8 @@ def test_layer_stays_put_with_hydrostatic_pressure(tmp_path: Path, library: Path
         preset="case-i",
         overrides=["domain.length=0.2", "numerics.end_time=0.3", "rest.check_from=0.05", "rest.duration=0.05"],
     )
-    case = write_case(scene, tmp_path / "layer", library)
+    case = tmp_path / "layer"
+    write_case(scene, case, library)
     record = run_case(case, report=lambda m: None)
     assert record.status == "at_rest"
 

@@ -25,7 +25,8 @@ TINY = ["numerics.cell_size=0.01", "numerics.end_time=0.1", "numerics.write_inte
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory: pytest.TempPathFactory, library: Path) -> Path:
-    case = write_case(load_scene(preset="case-i", overrides=TINY), tmp_path_factory.mktemp("post") / "c", library)
+    case = tmp_path_factory.mktemp("post") / "c"
+    write_case(load_scene(preset="case-i", overrides=TINY), case, library)
     with pytest.raises(RunFailed, match="creeping"):  # the 0.1 s cap comes before rest, as meant
         run_case(case, report=lambda m: None)
     post_process(case, report=lambda m: None)
@@ -61,6 +62,7 @@ def test_a_field_of_the_wrong_size_is_refused(case: Path) -> None:
 
 
 def test_a_case_never_run_says_so(tmp_path: Path, library: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    case = write_case(load_scene(preset="case-i", overrides=TINY), tmp_path / "new", library)
+    case = tmp_path / "new"
+    write_case(load_scene(preset="case-i", overrides=TINY), case, library)
     assert main(["post", str(case)]) == 2
     assert f"has not been run yet: run `foampile run {case}` first" in capsys.readouterr().err

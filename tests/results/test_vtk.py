@@ -44,7 +44,8 @@ def test_post_writes_every_time_with_its_fields_and_surface(tmp_path: Path, libr
     from fluidfoam import readscalar, readvector
 
     scene = load_scene(preset="case-i", overrides=TINY)
-    case = write_case(scene, tmp_path / "c", library)
+    case = tmp_path / "c"
+    write_case(scene, case, library)
     with pytest.raises(RunFailed, match="creeping"):  # a 0.1 s run ends before rest, as meant
         run_case(case, report=lambda m: None)
     post_process(case, report=lambda m: None)

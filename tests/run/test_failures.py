@@ -25,7 +25,8 @@ pytestmark = pytest.mark.openfoam
 
 
 def provoke(tmp_path: Path, library: Path, *overrides: str) -> RunFailed:
-    case = write_case(load_scene(preset="case-i", overrides=list(overrides)), tmp_path / "c", library)
+    case = tmp_path / "c"
+    write_case(load_scene(preset="case-i", overrides=list(overrides)), case, library)
     with pytest.raises(RunFailed) as error:
         run_case(case, report=lambda m: None)
     assert read_run_record(case) == error.value.record

@@ -62,7 +62,8 @@ def wait_gone(case: Path, seconds: float = 15) -> None:
 @pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL])
 def test_interrupted_run_stops_its_solver_and_continues(tmp_path: Path, library: Path, how: signal.Signals) -> None:
     scene = load_scene(preset="case-i", overrides=["numerics.write_interval=0.02"])
-    case = write_case(scene, tmp_path / "c", library)
+    case = tmp_path / "c"
+    write_case(scene, case, library)
     process = start_run(case)
     process.send_signal(how)
     code = process.wait(timeout=30)
@@ -80,10 +81,12 @@ def test_interrupted_run_stops_its_solver_and_continues(tmp_path: Path, library:
 
 def test_a_resumed_run_reports_the_rest_and_history_of_an_uninterrupted_one(tmp_path: Path, library: Path) -> None:
     scene = load_scene(preset="case-i", overrides=["numerics.write_interval=0.02"])
-    whole = write_case(scene, tmp_path / "whole", library)
+    whole = tmp_path / "whole"
+    write_case(scene, whole, library)
     run_case(whole, report=lambda m: None)
     uninterrupted = post_process(whole, report=lambda m: None)
-    parted = write_case(scene, tmp_path / "parted", library)
+    parted = tmp_path / "parted"
+    write_case(scene, parted, library)
     process = start_run(parted)
     process.send_signal(signal.SIGTERM)
     assert process.wait(timeout=30) == 130
@@ -104,7 +107,8 @@ def test_a_resumed_run_reports_the_rest_and_history_of_an_uninterrupted_one(tmp_
 
 
 def test_a_second_run_of_a_case_in_use_is_refused_naming_the_first(tmp_path: Path, library: Path) -> None:
-    case = write_case(load_scene(preset="case-i"), tmp_path / "c", library)
+    case = tmp_path / "c"
+    write_case(load_scene(preset="case-i"), case, library)
     first = start_run(case)
     second = subprocess.run([sys.executable, "-m", "foampile", "run", str(case)], capture_output=True, text=True,
                             timeout=60)

@@ -15,7 +15,8 @@ from foampile.scene import load_scene
 
 
 def test_a_case_without_0_is_refused_before_any_tool(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    case = write_case(load_scene(preset="case-i"), tmp_path / "c", Path("/nonexistent/lib.so"))
+    case = tmp_path / "c"
+    write_case(load_scene(preset="case-i"), case, Path("/nonexistent/lib.so"))
     shutil.rmtree(case / "0")
     monkeypatch.setattr(runner, "require_openfoam", lambda: OpenFOAMInstall("v1912", "", Path("/usr/share/openfoam")))
 

@@ -23,7 +23,8 @@ def test_two_ranks_give_the_serial_deposit(tmp_path: Path, library: Path) -> Non
     scene = load_scene(preset="case-i", overrides=["numerics.cell_size=0.0067"])
     results = {}
     for ranks in (1, 2):
-        case = write_case(scene, tmp_path / f"np{ranks}", library)
+        case = tmp_path / f"np{ranks}"
+        write_case(scene, case, library)
         record = run_case(case, ranks=ranks, report=lambda m: None)
         assert record.ok and record.ranks == ranks
         results[ranks] = (post_process(case, report=lambda m: None), read_profiles(case, read_case(case)))

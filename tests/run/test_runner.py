@@ -34,7 +34,8 @@ def test_progress_reads_interfoam_lines() -> None:
 
 @pytest.mark.openfoam
 def test_allrun_runs_the_case_with_plain_openfoam(tmp_path: Path, library: Path) -> None:
-    case = write_case(load_scene(preset="case-i", overrides=TINY), tmp_path / "c", library)
+    case = tmp_path / "c"
+    write_case(load_scene(preset="case-i", overrides=TINY), case, library)
     subprocess.run(["./Allrun"], cwd=case, env=openfoam_env(), check=True, timeout=300)
     assert "\nEnd\n" in (case / "log.interFoam").read_text()
     assert (case / "0.02" / "alpha.grains").is_file()
@@ -43,7 +44,8 @@ def test_allrun_runs_the_case_with_plain_openfoam(tmp_path: Path, library: Path)
 
 @pytest.mark.openfoam
 def test_allrun_continues_a_case_without_filling_the_pile_again(tmp_path: Path, library: Path) -> None:
-    case = write_case(load_scene(preset="case-i", overrides=TINY), tmp_path / "c", library)
+    case = tmp_path / "c"
+    write_case(load_scene(preset="case-i", overrides=TINY), case, library)
     subprocess.run(["./Allrun"], cwd=case, env=openfoam_env(), check=True, timeout=300)
     latest = (case / "0.02" / "alpha.grains").read_bytes()
     set_entries(case / "system" / "controlDict", {"endTime": 0.03})
@@ -57,7 +59,8 @@ def test_allrun_continues_a_case_without_filling_the_pile_again(tmp_path: Path, 
 
 @pytest.mark.openfoam
 def test_a_crash_is_recorded_with_the_end_of_its_log(tmp_path: Path, library: Path) -> None:
-    case = write_case(load_scene(preset="case-i", overrides=TINY), tmp_path / "c", library)
+    case = tmp_path / "c"
+    write_case(load_scene(preset="case-i", overrides=TINY), case, library)
     set_entries(case / "constant" / "transportProperties", {"grains.MohrCoulombVonMisesCoeffs.frictionAngle": 95})
     with pytest.raises(RunFailed) as error:
         run_case(case, report=lambda m: None)
@@ -72,7 +75,8 @@ def test_a_crash_is_recorded_with_the_end_of_its_log(tmp_path: Path, library: Pa
 
 @pytest.mark.openfoam
 def test_a_run_capped_before_rest_is_creeping_and_retry_continues_it(tmp_path: Path, library: Path) -> None:
-    case = write_case(load_scene(preset="case-i", overrides=TINY), tmp_path / "c", library)
+    case = tmp_path / "c"
+    write_case(load_scene(preset="case-i", overrides=TINY), case, library)
     with pytest.raises(RunFailed) as error:
         run_case(case, report=lambda m: None)
     assert error.value.record.status == "creeping"
@@ -88,7 +92,8 @@ def test_a_run_capped_before_rest_is_creeping_and_retry_continues_it(tmp_path: P
 @pytest.mark.openfoam
 def test_a_finished_run_is_not_repeated(tmp_path: Path, library: Path) -> None:
     scene = load_scene(preset="case-i", overrides=["numerics.cell_size=0.01"])
-    case = write_case(scene, tmp_path / "c", library)
+    case = tmp_path / "c"
+    write_case(scene, case, library)
     first = run_case(case, report=lambda m: None)
     assert first.ok
     messages: list[str] = []
@@ -99,7 +104,8 @@ def test_a_finished_run_is_not_repeated(tmp_path: Path, library: Path) -> None:
 
 @pytest.mark.openfoam
 def test_a_time_folder_cut_short_by_a_kill_is_set_aside(tmp_path: Path, library: Path) -> None:
-    case = write_case(load_scene(preset="case-i", overrides=TINY), tmp_path / "c", library)
+    case = tmp_path / "c"
+    write_case(load_scene(preset="case-i", overrides=TINY), case, library)
     with pytest.raises(RunFailed):  # creeping: stopped by the 0.02 s cap
         run_case(case, report=lambda m: None)
     latest = case / "0.02"

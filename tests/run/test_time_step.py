@@ -22,7 +22,8 @@ pytestmark = pytest.mark.openfoam
 
 
 def run(root: Path, library: Path, name: str, *overrides: str):
-    case = write_case(load_scene(preset="case-i", overrides=list(overrides)), root / name, library)
+    case = root / name
+    write_case(load_scene(preset="case-i", overrides=list(overrides)), case, library)
     record = run_case(case, report=lambda m: None)
     return record, post_process(case, report=lambda m: None)
 

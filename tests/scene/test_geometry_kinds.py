@@ -146,3 +146,14 @@ def test_case_json_of_a_case_from_before_the_kinds_reads() -> None:
     old = ResolvedScene.from_json(data)
     assert old.mesh.nz == 1 and old.scene.geometry.kind == "plane" and old.record_scale is None
     assert old.scene.geometry.wall_friction == AUTO
+
+
+@pytest.mark.parametrize("preset, overrides, words", [
+    ("case-i", [], "0.45 x 0.115 m box, 90 x 23 = 2070 cells of 5 mm"),
+    ("lube2004-sand", [], "a 5 deg wedge of 0.306 m radius x 0.112 m (axisymmetric), 60 x 22 = 1320 cells of 5.11 mm"),
+    ("mui-slot", ["geometry.slot_model=resolved"], "0.6 x 0.23 x 0.01 m box (half of a slot), 120 x 46 x 2 = 11040 cells of 5 mm"),
+    ("mui-slot", ["geometry.slot_model=wall_friction"], "0.6 x 0.23 m box (slot, wall_friction), 120 x 46 = 5520 cells of 5 mm"),
+])
+def test_the_box_is_described_for_each_kind(preset: str, overrides: list[str], words: str) -> None:
+    scene = load_scene(preset=preset, overrides=overrides)
+    assert mesh_for(scene).describe(scene.geometry.kind) == words

@@ -95,7 +95,8 @@ def test_the_measurement_uses_the_simulations_definitions_of_runout_and_height(t
     csv_path = write(tmp_path / "deposit.csv", PROFILE)
     scene = load_scene(preset="case-i", overrides=[f"experiment.profile={csv_path}"])
     threshold = resolve(scene).runout_threshold  # 1 mm for Case I
-    m = measurement_for(write_case(scene, tmp_path / "c", LIBRARY), threshold)
+    write_case(scene, tmp_path / "c", LIBRARY)
+    m = measurement_for(tmp_path / "c", threshold)
     assert m is not None and m.runout_from == "profile" and m.final_height_from == "profile"
     assert threshold == pytest.approx(0.001)
     # h falls from 0.01 at x = 0.30 to 0.0005 at 0.35: 1 mm is crossed at 0.30 + 0.05 * 9/9.5.
@@ -111,14 +112,16 @@ def test_given_values_and_citation_override_the_profiles(tmp_path: Path) -> None
     scene = load_scene(preset="case-i", overrides=[
         f"experiment.profile={csv_path}", "experiment.runout=0.33", 'experiment.citation="Lab book 7, p. 3"',
     ])
-    m = measurement_for(write_case(scene, tmp_path / "c", LIBRARY), resolve(scene).runout_threshold)
+    write_case(scene, tmp_path / "c", LIBRARY)
+    m = measurement_for(tmp_path / "c", resolve(scene).runout_threshold)
     assert m is not None
     assert (m.runout_m, m.runout_from, m.final_height_from) == (0.33, "given", "profile")
     assert m.citation == "Lab book 7, p. 3"
 
 
 def test_a_scene_without_experiment_has_no_measurement(tmp_path: Path) -> None:
-    assert measurement_for(write_case(load_scene(preset="case-ii"), tmp_path / "c", LIBRARY), 0.0025) is None
+    write_case(load_scene(preset="case-ii"), tmp_path / "c", LIBRARY)
+    assert measurement_for(tmp_path / "c", 0.0025) is None
 
 
 def test_a_measurement_without_citation_is_a_scene_error(tmp_path: Path) -> None:

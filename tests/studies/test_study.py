@@ -64,6 +64,17 @@ def test_a_study_refuses_to_vary_what_has_options_of_its_own(tmp_path: Path) -> 
     assert not (tmp_path / "s").exists()
 
 
+@pytest.mark.parametrize("key", ["numerics.max_alpha_courant", "pile.aspect_ratio"])
+def test_run_study_from_python_refuses_what_the_command_refuses(tmp_path: Path, key: str) -> None:
+    from foampile.errors import ConfigError
+    from foampile.studies import Base, Setting, run_study
+
+    hand_made = [Setting(0.01, 0.25, ((key, "1"),), (0,)), Setting(0.01, 0.25, ((key, "2"),), (1,))]
+    with pytest.raises(ConfigError, match=f"--vary {key}: not in a study"):
+        run_study(Base(None, "case-i", ()), hand_made, tmp_path / "s", tolerance=0.03, report=lambda m: None)
+    assert not (tmp_path / "s").exists()
+
+
 def test_a_study_keeps_the_scenes_courant_number_unless_told(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     # Its cases are then the scene's own runs (the presets' 0.25); it used to put 0.5 in every case.
     import foampile.studies

@@ -411,6 +411,7 @@ def heap_alpha(heap: Heap, mesh: Mesh, samples: int = 16) -> np.ndarray:
 
 def write_heap(case: Path, scene: Scene, library: Path, heap: Heap) -> Path:
     """The scene's collapse case with the heap in place of the rectangle (run it without setFields)."""
-    case = write_case(scene, Path(case), library)
+    case = Path(case)
+    write_case(scene, case, library)
     set_internal_field(case / "0" / ALPHA_FIELD, "scalar", heap_alpha(heap, read_case(case).mesh))
     return case

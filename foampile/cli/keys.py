@@ -12,9 +12,9 @@ import shutil
 import textwrap
 from typing import Any, Sequence
 
-from .errors import ConfigError
-from .scene.loading import toml_string
-from .scene.validation import KeyInfo, key_infos
+from ..errors import ConfigError
+from ..scene.loading import toml_string
+from ..scene.validation import KeyInfo, key_infos
 
 HEADERS = ("KEY", "DEFAULT", "UNIT", "ALLOWED", "MEANING")
 # The widest a wrapped column may be; the key is never wrapped (it is what the user copies) and the

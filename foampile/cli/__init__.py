@@ -1,0 +1,9 @@
+"""The ``foampile`` command: argument parsing (``parser``), one function per command (``commands``),
+the entry point that turns expected failures into one line (``main``), and ``foampile keys``
+(``keys``). It holds no rule of its own: what a command refuses, its layer's function refuses too,
+so the Python API and the command agree."""
+
+from .main import EXIT_INTERRUPTED, main
+from .parser import EXIT_ERROR, build_parser
+
+__all__ = ["EXIT_ERROR", "EXIT_INTERRUPTED", "build_parser", "main"]
