@@ -9,12 +9,14 @@ and ``case.json`` records the resolved scene (mesh, every "auto" value, threshol
 from __future__ import annotations
 
 import json
+import numbers
 from pathlib import Path
 from typing import Any
 
 import jinja2
 
 from .._version import __version__
+from ..openfoam.files import foam_number
 from ..resources import templates_dir
 from ..scene import GRAVITY, ResolvedScene, scene_to_toml
 
@@ -24,8 +26,17 @@ CASE_FILE = "case.json"
 SCENE_TOML = "scene.toml"
 
 
+def _foam_value(value: Any) -> Any:
+    """Every ``{{ }}`` of every template passes here: a number is written exactly, in the one form
+    OpenFOAM and case.json share, so a dictionary holds what case.json records."""
+    if isinstance(value, float) or (isinstance(value, numbers.Real) and not isinstance(value, (bool, int))):
+        return foam_number(value)
+    return value
+
+
 def _environment() -> jinja2.Environment:
     return jinja2.Environment(
+        finalize=_foam_value,
         loader=jinja2.FileSystemLoader(str(templates_dir())),
         undefined=jinja2.StrictUndefined,
         keep_trailing_newline=True,
@@ -50,7 +61,6 @@ def render_context(resolved: ResolvedScene, library: Path) -> dict[str, Any]:
         "alpha_field": ALPHA_FIELD,
         "gravity": GRAVITY,
         "air_kinematic_viscosity": scene.air.viscosity / scene.air.density,
-        "initial_delta_t": f"{resolved.initial_time_step:.3g}",
     }
 
 

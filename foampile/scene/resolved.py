@@ -146,10 +146,12 @@ def resolve(scene: Scene) -> ResolvedScene:
     def pick(value: float | str, auto: float) -> float:
         return auto if value == AUTO else float(value)
 
-    max_time_step = pick(
+    # The steps are set to a few digits, as a person writes a step: the solver gets these values,
+    # and case.json records them as it gets them.
+    max_time_step = _digits(4, pick(
         scene.numerics.max_time_step,
         scene.numerics.max_courant * mesh.smallest_spacing / (SLOW_SPEED_FRACTION * velocity_scale(pile)),
-    )
+    ))
     numerics = scene.numerics
     slip_length = pick(scene.walls.slip_length, 2.0 * scene.grains.diameter)
     correctors = MIN_PRESSURE_CORRECTORS, math.ceil(PRESSURE_CORRECTOR_LENGTH / mesh.smallest_spacing - 1e-9)
@@ -170,8 +172,8 @@ def resolve(scene: Scene) -> ResolvedScene:
         bulk_alpha=BULK_ALPHA,
         max_time_step=max_time_step,
         # A first step well inside the Courant limit; the adaptive step takes over at once.
-        initial_time_step=min(0.05 * mesh.smallest_spacing / velocity_scale(pile),
-                              FIRST_STEP_VISCOUS_NUMBER * mesh.smallest_spacing**2 / scene.rheology.viscosity_cap),
+        initial_time_step=_digits(3, min(0.05 * mesh.smallest_spacing / velocity_scale(pile),
+                                         FIRST_STEP_VISCOUS_NUMBER * mesh.smallest_spacing**2 / scene.rheology.viscosity_cap)),
         pressure_correctors=int(pick(numerics.pressure_correctors, max(correctors))),
         limits=FailureLimits(
             max_courant=10.0 * max(numerics.max_courant, numerics.max_alpha_courant),
@@ -184,6 +186,10 @@ def resolve(scene: Scene) -> ResolvedScene:
         side_wall=_side_wall(scene),
         wall_friction=_wall_friction(scene),
     )
+
+
+def _digits(significant: int, value: float) -> float:
+    return float(f"{value:.{significant}g}")
 
 
 def _record_scale(scene: Scene, mesh: Mesh) -> float | None:

@@ -42,6 +42,21 @@ def test_a_case_has_every_file_and_the_scene_values() -> None:
     assert "{{" not in "".join(files.values())
 
 
+@pytest.mark.parametrize("preset", ["case-i", "lube2004-sand"])
+def test_case_json_records_the_numbers_the_solver_gets(preset: str) -> None:
+    resolved = resolve(load_scene(preset=preset))
+    files = render_case(resolved, LIBRARY)
+    recorded = json.loads(files["case.json"])
+    control = parse_dictionary_text(files["system/controlDict"])
+    rest = control["functions"]["grainsAtRest"]
+    assert float(control["deltaT"]) == recorded["initial_time_step"]
+    assert float(control["maxDeltaT"]) == recorded["max_time_step"]
+    assert float(rest["restSpeed"]) == recorded["rest_speed"] and float(rest["checkFrom"]) == recorded["rest_check_from"]
+    # Every number is written exactly (one filter); the steps are set to a few digits, as a person
+    # would write them, where they are chosen (resolve), not where they are printed.
+    assert len(repr(recorded["max_time_step"])) <= 9 and len(repr(recorded["initial_time_step"])) <= 9
+
+
 def test_walls_follow_the_scene() -> None:
     scene = load_scene(preset="case-i", overrides=["walls.back=no_slip", "walls.top=slip"])
     files = render_case(resolve(scene), LIBRARY)

@@ -42,7 +42,7 @@ def test_auto_values() -> None:
     assert resolved.slip_length == pytest.approx(2 * scene.grains.diameter)
     assert resolved.rest_speed == pytest.approx(0.05 * math.sqrt(9.81 * 0.1))
     assert resolved.runout_threshold == pytest.approx(0.001)
-    assert resolved.max_time_step == pytest.approx(0.25 * 0.005 / (0.5 * math.sqrt(9.81 * 0.1)))
+    assert resolved.max_time_step == pytest.approx(0.25 * 0.005 / (0.5 * math.sqrt(9.81 * 0.1)), rel=1e-3)  # 4 digits
     assert resolved.pressure_correctors == 5  # 0.025 m / 5 mm
 
 
@@ -63,4 +63,4 @@ def test_first_step_is_viscously_safe_for_a_large_cap() -> None:
     assert first == pytest.approx(80 * 0.0025**2 / 100.0, rel=0.05)
     # With the paper's cap of 2 m^2/s the Courant guess is the smaller one, as before.
     paper = resolve(load_scene(preset="case-i"))
-    assert paper.initial_time_step == pytest.approx(0.05 * 0.005 / math.sqrt(9.81 * 0.1))
+    assert paper.initial_time_step == pytest.approx(0.05 * 0.005 / math.sqrt(9.81 * 0.1), rel=1e-2)  # 3 digits
