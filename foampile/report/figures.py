@@ -16,7 +16,7 @@ import numpy as np
 from ..results import Measurement
 from ..results.figures import CM, pyplot
 from ..run import Status
-from ..scene import GRAVITY, fit_power_law, fit_prefactor, law
+from ..scene import GRAVITY, PowerLaw, fit_power_law, fit_prefactor, law_kind, laws_for
 from .collection import Collection, Run, read_history_csv, read_profiles_csv, scene_dict, scene_value
 
 DPI = 110
@@ -163,29 +163,42 @@ def _plain_log_ticks(ax: Any) -> None:
         axis.set_minor_formatter(NullFormatter())
 
 
-# The laws drawn on the aspect-ratio figure for each kind of scene (a slot is a channel): the
-# runout branches with a published level (drawn with their band where each applies), the laws
-# published as exponents only (drawn through these runs: slopes are compared), and the height laws.
-ASPECT_LAWS = {
-    "plane": {
-        "runout": ("lajeunesse_lube_small_a", "lajeunesse_lube_large_a"),
-        "runout_slopes": ("balmforth_kerswell_wide_runout", "balmforth_kerswell_narrow_runout"),
-        "height_slopes": ("balmforth_kerswell_wide_height", "balmforth_kerswell_narrow_height"),
-        "height": ("lajeunesse_truncated",),
-    },
-    "axisymmetric": {
-        "runout": ("lube2004_small_a", "lube2004_large_a"),
-        "runout_slopes": ("lajeunesse2004_small_a", "lajeunesse2004_large_a"),
-        "height_slopes": (),
-        "height": ("axisymmetric_truncated", "lube2004_height", "lajeunesse2004_height"),
-    },
-}
+def aspect_laws(kind: str) -> dict[str, tuple[PowerLaw, ...]]:
+    """The laws drawn on the aspect-ratio figure for a kind of scene, by how they are drawn: the
+    runout and height laws with a published level (with their band where each applies), and those
+    published as exponents only (drawn through these runs: slopes are compared)."""
+    laws = laws_for(kind)
+
+    def pick(quantity: str, levelled: bool) -> tuple[PowerLaw, ...]:
+        return tuple(lw for lw in laws if lw.quantity == quantity and (lw.prefactor is not None) == levelled)
+
+    return {"runout": pick("runout", True), "runout_slopes": pick("runout", False),
+            "height_slopes": pick("height", False), "height": pick("height", True)}
 
 
 def aspect_kind(runs: Sequence[Run]) -> str:
-    """plane or axisymmetric: the laws a sweep's runs are compared with (a slot's are the plane ones)."""
-    kinds = {r.summary.kind for r in runs if r.summary is not None}
+    """plane or axisymmetric: the laws a sweep's runs are compared with (mixed kinds: the plane ones)."""
+    kinds = {law_kind(r.summary.kind) for r in runs if r.summary is not None}
     return "axisymmetric" if kinds == {"axisymmetric"} else "plane"
+
+
+def aspect_caption(kind: str) -> str:
+    """What the aspect-ratio figure draws, in words made from the laws themselves (scene/laws.py)."""
+    groups = aspect_laws(kind)
+    axes = ("Axisymmetric columns (L = r_0, the cylinder's radius; l_inf = r_inf, the deposit's radius), log axes."
+            if kind == "axisymmetric" else "Log axes.")
+    levelled = "; ".join(f"{lw.statement()} ({lw.label})" for lw in groups["runout"] + groups["height"])
+    text = f"{axes} Published laws, each drawn where it applies, with its band where one is stated: {levelled}."
+    slopes = groups["runout_slopes"] + groups["height_slopes"]
+    if slopes:
+        def slope(lw: PowerLaw) -> str:
+            spread = f" +/- {lw.exponent_uncertainty:g}" if lw.exponent_uncertainty else ""
+            where = f" {lw.range_text()}" if lw.range_text() else ""
+            return f"{lw.label}, {lw.quantity} slope {lw.exponent:.3g}{spread}{where}"
+
+        text += (" Published as exponents only, so drawn with the level fitted to these runs and compared in slope"
+                 f" (shaded: the exponent's stated uncertainty): {'; '.join(slope(lw) for lw in slopes)}.")
+    return text
 
 
 def plot_aspect_ratio(path: Path, collection: Collection) -> tuple[str, AspectFit]:
@@ -193,7 +206,7 @@ def plot_aspect_ratio(path: Path, collection: Collection) -> tuple[str, AspectFi
     plt = pyplot()
     a, runout, height, rows = _aspect_points(collection.runs)
     kind = aspect_kind(rows)
-    chosen = ASPECT_LAWS[kind]
+    chosen = aspect_laws(kind)
     span = np.geomspace(a.min() / 1.6, a.max() * 1.6, 200)
     fig, (ax_l, ax_h) = plt.subplots(1, 2, figsize=(11, 6.4))
     at_rest = np.array([r.status == Status.AT_REST for r in rows])
@@ -202,8 +215,7 @@ def plot_aspect_ratio(path: Path, collection: Collection) -> tuple[str, AspectFi
         if (~at_rest).any():
             ax.loglog(a[~at_rest], y[~at_rest], "o", mfc="none", color="C0", ms=7, label="not at rest", zorder=5)
     # Runout laws with a published level: each branch where it applies, with its band.
-    for key, color in zip(chosen["runout"], ("C2", "C1")):
-        lw = law(key)
+    for lw, color in zip(chosen["runout"], ("C2", "C1")):
         inside = span[(span >= lw.a_range[0]) & (span <= lw.a_range[1])]
         if inside.size:
             ax_l.loglog(inside, lw(inside), color=color, lw=1.5, label=f"{lw.describe()}, {lw.label}")
@@ -227,8 +239,7 @@ def plot_aspect_ratio(path: Path, collection: Collection) -> tuple[str, AspectFi
         (ax_l, runout, chosen["runout_slopes"], np.ones_like(tall)),
         (ax_h, height, chosen["height_slopes"], tall),
     ):
-        for key, style in zip(keys, ("--", "-.")):
-            lw = law(key)
+        for lw, style in zip(keys, ("--", "-.")):
             inside = sel & (a >= lw.a_range[0]) & (a <= lw.a_range[1])
             if len(np.unique(a[inside])) < 2:
                 continue
@@ -241,8 +252,7 @@ def plot_aspect_ratio(path: Path, collection: Collection) -> tuple[str, AspectFi
                 lo = c * pivot**lw.exponent * (drawn / pivot) ** (lw.exponent - lw.exponent_uncertainty)
                 hi = c * pivot**lw.exponent * (drawn / pivot) ** (lw.exponent + lw.exponent_uncertainty)
                 ax.fill_between(drawn, np.minimum(lo, hi), np.maximum(lo, hi), color="k", alpha=0.06)
-    for key, color, style in zip(chosen["height"], ("C2", "C1", "C4"), ("-", "-", "--")):
-        lw = law(key)
+    for lw, color, style in zip(chosen["height"], ("C2", "C1", "C4"), ("-", "-", "--")):
         inside = span[(span >= lw.a_range[0]) & (span <= lw.a_range[1])]
         if inside.size:
             ax_h.loglog(inside, lw(inside), color=color, ls=style, lw=2 if lw.exponent == 0 else 1.5,

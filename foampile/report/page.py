@@ -24,10 +24,10 @@ from typing import Any, Callable, Sequence
 
 from .._version import __version__
 from ..errors import FoampileError
-from ..scene import LAWS
+from ..scene import law_kind, laws_for
 from ..studies import ASPECT_RATIO, STUDY_CSV, STUDY_JSON, STUDY_PNG, SweepPlan, setting_label
 from .collection import Collection, Run, load_collection, scene_dict, scene_value
-from .figures import aspect_kind, distinct_measurements, plot_aspect_ratio, plot_final_profiles, plot_history, plot_trend
+from .figures import aspect_caption, aspect_kind, distinct_measurements, plot_aspect_ratio, plot_final_profiles, plot_history, plot_trend
 from .snapshots import plot_snapshots
 from .tables import results_table, write_results_csv
 
@@ -114,21 +114,8 @@ def write_report(
         file, aspect_fit = plot_aspect_ratio(out_dir / "aspect_ratio.png", collection)
         fitted = (f"Fitted to these {aspect_fit.points} runs: (l_inf - L)/L ~ a^{aspect_fit.runout_exponent:.2f}"
                   + (f", H/h_inf ~ a^{aspect_fit.height_exponent:.2f} (a >= 1)." if aspect_fit.height_exponent is not None else "."))
-        if aspect_kind(runs) == "axisymmetric":
-            about = ("Axisymmetric columns (L = r_0, the cylinder's radius; l_inf = r_inf, the deposit's radius), "
-                     "log axes. Lube et al. (2004): (r_inf - r_0)/r_0 = 1.24 a below a = 1.7 and 1.6 a^(1/2) above, "
-                     "with a +/- 20 % band, each branch where it applies; their height law h_inf/r_0 = 0.88 a^(1/6) "
-                     "and Lajeunesse et al.'s (2004) plateau h_inf/r_0 = 0.74 above a = 0.74, drawn as H/h_inf; "
-                     "below a = 0.74 the summit is untouched, h_inf = H. Lajeunesse et al.'s runout regimes "
-                     "(linear below a of about 3, a^(1/2) above) are drawn with the level fitted to these runs "
-                     "and compare slopes only.")
-        else:
-            about = ("Log axes. Glass-bead laws (Lajeunesse et al. 2005, Lube et al. 2005) with their +/- 20 % band "
-                     "in the range of a where each applies; Balmforth & Kerswell (2005) published only exponents "
-                     "(wide channel: 0.9 +/- 0.1 and 0.6; narrow slot: 0.65 +/- 0.05 and 0.5), so their lines "
-                     "are drawn with the level fitted to these runs and compare slopes only; shaded: the "
-                     "exponent's stated uncertainty.")
-        figures.append(Figure(file, "Runout and height against the aspect ratio", f"{about} {fitted}"))
+        figures.append(Figure(file, "Runout and height against the aspect ratio",
+                              f"{aspect_caption(aspect_kind(runs))} {fitted}"))
     if len(runs) >= 2 and len(trend_keys) == 1:
         key = trend_keys[0]
         figures.append(Figure(plot_trend(out_dir / "trend.png", collection, key), f"Runout and final height against {key}",
@@ -159,7 +146,9 @@ def write_report(
         openfoam_versions=", ".join(versions), header=header, rows=rows, figures=figures,
         commands=[_sweep_command(plan, str(d)) for d, plan in collection.sweeps],
         runs=collection.runs, varied=collection.varied, measurements=measurements,
-        laws=[(lw, lw.describe()) for lw in LAWS if lw.kind in _law_kinds(runs)], threshold_note=_threshold_note(runs),
+        laws=[(lw, lw.describe()) for kind in sorted({law_kind(r.summary.kind) for r in runs})  # type: ignore[union-attr]
+              for lw in laws_for(kind)],
+        threshold_note=_threshold_note(runs),
         results_csv=RESULTS_CSV,
     )
     index = out_dir / INDEX
@@ -219,12 +208,6 @@ def _study_figures(dirs: Sequence[Path], out_dir: Path) -> list[Figure]:
                               "to rest) and how far it is from the reference (study.csv).",
                               _study_table(d / STUDY_CSV) if (d / STUDY_CSV).is_file() else None))
     return figures
-
-
-def _law_kinds(runs: Sequence[Run]) -> set[str]:
-    """The kinds of law the runs are compared with: axisymmetric ones for axisymmetric columns,
-    the plane (channel) ones for plane scenes and slots."""
-    return {"axisymmetric" if r.summary and r.summary.kind == "axisymmetric" else "plane" for r in runs}
 
 
 def _default_title(collection: Collection) -> str:

@@ -95,6 +95,12 @@ class PowerLaw:
             return ("h_inf = H" if self.quantity == "height" and self.prefactor == 1 else f"{y} = {self.prefactor:g}") + spread
         return f"{y} = {self.prefactor:g} {power}{spread}"
 
+    def statement(self) -> str:
+        """The law with where it applies, e.g. '(l_inf - L)/L = 1.2 a (+/- 20 %) for a <= 3'."""
+        text, where = self.describe(), self.range_text()
+        # A published form states its range itself when it has one.
+        return text if not where or (self.published and " for a " in self.published) else f"{text} {where}"
+
 
 LAWS: tuple[PowerLaw, ...] = (
     PowerLaw(
@@ -169,9 +175,14 @@ LAWS: tuple[PowerLaw, ...] = (
 )
 
 
+def law_kind(scene_kind: str) -> SceneKind:
+    """The laws a scene of ``scene_kind`` (geometry.kind) is compared with: a slot is a channel."""
+    return "axisymmetric" if scene_kind == "axisymmetric" else "plane"
+
+
 def laws_for(kind: str) -> tuple[PowerLaw, ...]:
-    """The laws of a scene kind: a slot is compared with the plane (channel) laws."""
-    wanted = "axisymmetric" if kind == "axisymmetric" else "plane"
+    """The laws of a scene kind, in ``LAWS``' order: a slot is compared with the plane (channel) laws."""
+    wanted = law_kind(kind)
     return tuple(lw for lw in LAWS if lw.kind == wanted)
 
 
