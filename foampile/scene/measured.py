@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import math
+import stat
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,6 +32,9 @@ class MeasuredProfile:
     path: Path
 
 
+# A measured deposit is some hundreds of rows; a file a thousand times that is no profile (and a
+# device such as /dev/zero would be read without end).
+MAX_PROFILE_BYTES = 10_000_000
 CITATION_PREFIX = "citation:"
 REQUIRED_COLUMNS = ("x_m", "h_m")
 DECIMAL_POINT = "write numbers with a decimal point (0.05, not 0,05)"
@@ -45,7 +49,7 @@ def read_profile_csv(path: Path, pile: Pile | None = None) -> MeasuredProfile:
     path = Path(path)
     try:
         # utf-8-sig: a spreadsheet program's "CSV UTF-8" starts with a byte-order mark.
-        text = path.read_text(encoding="utf-8-sig")
+        text = _read_small_file(path).decode("utf-8-sig")
     except FileNotFoundError:
         raise FoampileError(f"experiment profile {path} does not exist") from None
     except (OSError, UnicodeDecodeError) as error:
@@ -101,6 +105,22 @@ def read_profile_csv(path: Path, pile: Pile | None = None) -> MeasuredProfile:
     if pile is not None:
         check_units(profile, pile)
     return profile
+
+
+def _read_small_file(path: Path) -> bytes:
+    """The bytes of a regular file of at most MAX_PROFILE_BYTES; a device, a FIFO, a folder or a
+    larger file is refused before anything is read from it (a FIFO would block the open)."""
+    mode = path.stat().st_mode
+    if not stat.S_ISREG(mode):
+        raise FoampileError(f"experiment profile {path} is not a regular file: give a CSV file of x_m,h_m")
+    with open(path, "rb") as stream:
+        data = stream.read(MAX_PROFILE_BYTES + 1)
+    if len(data) > MAX_PROFILE_BYTES:
+        raise FoampileError(
+            f"experiment profile {path} is larger than {MAX_PROFILE_BYTES // 1_000_000} MB: a measured deposit"
+            " is a CSV of some hundreds of rows of x_m,h_m"
+        )
+    return data
 
 
 # A deposit is no taller than the pile it came from, and no runout is a hundred pile heights:

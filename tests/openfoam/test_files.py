@@ -8,6 +8,7 @@ supersede the first segment's.
 
 from __future__ import annotations
 
+import os
 import shutil
 from pathlib import Path
 
@@ -46,6 +47,26 @@ def test_a_record_cut_short_by_a_kill_is_dropped(tmp_path: Path) -> None:
     table = case / "postProcessing/grainsAtRest/0.04/grainsAtRest.dat"
     table.write_text(table.read_text() + "0.064\t5.1e-01\t1.99")  # a last line written in part
     assert files.read_grains_at_rest(case)["time_s"][-1] == pytest.approx(0.06)
+
+
+def test_a_rerun_from_the_same_time_supersedes_the_killed_runs_table(tmp_path: Path) -> None:
+    # A run killed before its first write, then run again from 0: OpenFOAM keeps the killed run's
+    # grainsAtRest.dat and writes the rerun's beside it as grainsAtRest_0.dat.
+    case = tmp_path / "c"
+    shutil.copytree(RESTARTED, case)
+    folder = case / "postProcessing/grainsAtRest/0"
+    shutil.rmtree(case / "postProcessing/grainsAtRest/0.04")
+    full = folder / "grainsAtRest.dat"
+    killed = [line for line in full.read_text().splitlines(keepends=True) if not line[:1].isdigit()]
+    killed += [line for line in full.read_text().splitlines(keepends=True) if line[:1].isdigit()][:3]
+    os.replace(full, folder / "grainsAtRest_0.dat")
+    full = folder / "grainsAtRest_0.dat"
+    (folder / "grainsAtRest.dat").write_text("".join(killed))
+    os.utime(folder / "grainsAtRest.dat", ns=(full.stat().st_mtime_ns - 10**9,) * 2)  # written first
+    history = files.read_grains_at_rest(case)
+    expected = np.loadtxt(full, comments="#")
+    np.testing.assert_array_equal(history["time_s"], expected[:, 0])
+    assert [p.name for _, p in files.grains_at_rest_segments(case)] == ["grainsAtRest.dat", "grainsAtRest_0.dat"]
 
 
 def test_no_record_is_an_empty_history(tmp_path: Path) -> None:

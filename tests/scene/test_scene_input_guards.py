@@ -10,6 +10,10 @@ unit than metres.
 from __future__ import annotations
 
 import dataclasses
+import os
+import resource
+import subprocess
+import sys
 import tomllib
 import warnings
 from pathlib import Path
@@ -181,3 +185,42 @@ def test_a_plausible_profile_gives_no_warning(tmp_path: Path) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error", FoampileWarning)
         load_scene(preset="case-i", overrides=[f"experiment.profile={path}"])
+
+
+# ---------------------------------------------------------------------------------------------
+# A profile that is not a file of some size (issue 19, item 1)
+
+
+def _setup_with_profile(profile: Path, case: Path) -> subprocess.CompletedProcess[str]:
+    """`foampile setup` with the profile attached, in a process that may use at most 1 GB and 60 s:
+    reading /dev/zero without limit ends there (MemoryError or timeout), not in the machine's OOM killer."""
+    def limit() -> None:
+        resource.setrlimit(resource.RLIMIT_AS, (1 << 30, 1 << 30))
+
+    return subprocess.run(
+        [sys.executable, "-m", "foampile", "setup", "--preset", "case-i", "--set", f"experiment.profile={profile}",
+         "--set", "experiment.citation=x", str(case)],
+        capture_output=True, text=True, timeout=60, preexec_fn=limit,
+    )
+
+
+@pytest.mark.parametrize("what", ["/dev/zero", "/dev/urandom", "fifo", "folder", "huge"])
+def test_a_profile_that_is_no_regular_file_of_some_size_is_one_line(tmp_path: Path, what: str) -> None:
+    if what == "fifo":
+        profile = tmp_path / "deposit.csv"
+        os.mkfifo(profile)  # opening it would block until someone writes
+    elif what == "folder":
+        profile = tmp_path / "deposits"
+        profile.mkdir()
+    elif what == "huge":
+        profile = tmp_path / "deposit.csv"
+        with open(profile, "wb") as stream:
+            stream.truncate(20_000_000)  # sparse: no disk used
+    else:
+        profile = Path(what)
+    result = _setup_with_profile(profile, tmp_path / "c")
+    assert result.returncode == 2, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"foampile: error: experiment.profile: experiment profile {profile}")
+    assert ("larger than 10 MB" if what == "huge" else "is not a regular file") in lines[0]
+    assert not (tmp_path / "c").exists()
