@@ -15,26 +15,9 @@ here="$studies/axisymmetric"
 figures="$studies/../figures/axisymmetric-aspect-ratio"
 work="${STUDY_WORK:-/tmp/foampile-studies}/axisymmetric"
 mkdir -p "$here" "$work"
-# A sweep's sweep.csv, plus the steps each case took (its post/summary.json) and interFoam's CPU time.
+# A sweep's table, kept beside this script.
 table() {
-    python3 - "$1" "$2" <<'PY'
-import csv, json, sys
-from pathlib import Path
-sweep, out = Path(sys.argv[1]), Path(sys.argv[2])
-with open(sweep / "sweep.csv", newline="") as stream:
-    rows = list(csv.DictReader(stream))
-for row in rows:
-    summary = sweep / row["case"] / "post" / "summary.json"
-    row["steps"] = json.loads(summary.read_text()).get("time_steps") if summary.is_file() else ""
-    log = sweep / row["case"] / "log.interFoam"
-    times = [line.split()[2] for line in log.read_text().splitlines() if line.startswith("ExecutionTime")] \
-        if log.is_file() else []
-    row["cpu_time_s"] = times[-1] if times else ""  # interFoam's own CPU time: less load-dependent
-with open(out, "w", newline="") as stream:
-    writer = csv.DictWriter(stream, list(rows[0]) if rows else ["case"])
-    writer.writeheader()
-    writer.writerows(rows)
-PY
+    cp "$1/sweep.csv" "$2"  # with each case's time steps and interFoam's CPU time
 }
 for phase in ${@:-cells aspect}; do
     case "$phase" in

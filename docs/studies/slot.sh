@@ -14,8 +14,8 @@
 #   tall     both models for a taller, thinner column in the 2 cm slot (2 x 20 cm, a = 10);
 #   coefficient  at 1 cm cells, the resolved slot and the wall-friction one with mu_w = mu_s = 0.38
 #            (geometry.wall_friction = "auto") and 0.3: the check behind the side walls' default.
-# Writes docs/studies/slot/<phase>*.csv (sweep tables, plus each case's time steps from its
-# post/summary.json and interFoam's CPU time from its log); cases in ${STUDY_WORK:-/tmp/foampile-studies}/slot.
+# Writes docs/studies/slot/<phase>*.csv (sweep tables: each case's time steps and interFoam's own CPU
+# time are columns of sweep.csv); cases in ${STUDY_WORK:-/tmp/foampile-studies}/slot.
 #   docs/studies/slot.sh [PHASE ...]      then: python3 docs/studies/slot_summary.py
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)/slot"
@@ -25,25 +25,7 @@ sweep() {
     local name="$1"; shift
     rm -rf "$work/$name"  # a fresh sweep: an earlier one's cases would otherwise be kept
     foampile sweep --preset mui-slot --jobs 1 "$@" "$work/$name" || true  # a failed case is a result here
-    # sweep.csv, plus the steps each case took (its post/summary.json) and interFoam's CPU time.
-    python3 - "$work/$name" "$here/$name.csv" <<'PY'
-import csv, json, sys
-from pathlib import Path
-sweep, out = Path(sys.argv[1]), Path(sys.argv[2])
-with open(sweep / "sweep.csv", newline="") as stream:
-    rows = list(csv.DictReader(stream))
-for row in rows:
-    summary = sweep / row["case"] / "post" / "summary.json"
-    row["steps"] = json.loads(summary.read_text()).get("time_steps") if summary.is_file() else ""
-    log = sweep / row["case"] / "log.interFoam"
-    times = [line.split()[2] for line in log.read_text().splitlines() if line.startswith("ExecutionTime")] \
-        if log.is_file() else []
-    row["cpu_time_s"] = times[-1] if times else ""  # interFoam's own CPU time: less load-dependent
-with open(out, "w", newline="") as stream:
-    writer = csv.DictWriter(stream, list(rows[0]) if rows else ["case"])
-    writer.writeheader()
-    writer.writerows(rows)
-PY
+    cp "$work/$name/sweep.csv" "$here/$name.csv"  # with each case's time steps and interFoam's CPU time
 }
 # The plane scene of the same column: the slot's keys reset.
 PLANE=(--set geometry.kind=plane --set geometry.slot_width=0)

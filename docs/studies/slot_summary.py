@@ -36,7 +36,7 @@ HALF_COURANT = 0.125  # the step phase
 def run(model: str, width: float, across: int | None, courant: float, row: dict[str, str], note: str = "") -> dict:
     return {
         "model": model, "width_m": width, "cells_across": across or "", "max_courant": courant,
-        "cells": int(row["cells"]), "steps": int(row["steps"]) if row.get("steps") else "",
+        "cells": int(row["cells"]), "steps": int(row.get("time_steps") or row["steps"]) if row.get("time_steps") or row.get("steps") else "",
         "wall_time_s": float(row["wall_time_s"]),
         "cpu_time_s": float(row["cpu_time_s"]) if row.get("cpu_time_s") else "", "runout_m": float(row["runout_m"]),
         "final_height_m": float(row["final_height_m"]), "status": row["status"], "note": note,

@@ -14,9 +14,7 @@
 
 from __future__ import annotations
 
-import csv
 import datetime
-import json
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,7 +23,7 @@ from typing import Any, Callable, Sequence
 from .._version import __version__
 from ..errors import FoampileError
 from ..scene import law_kind, laws_for
-from ..studies import ASPECT_RATIO, STUDY_CSV, STUDY_JSON, STUDY_PNG, SweepPlan, setting_label
+from ..studies import ASPECT_RATIO, STUDY_CSV, STUDY_PNG, StudyResult, SweepPlan, read_study
 from .collection import Collection, Run, load_collection, scene_dict, scene_value
 from .figures import aspect_caption, aspect_kind, distinct_measurements, plot_aspect_ratio, plot_final_profiles, plot_history, plot_trend
 from .snapshots import plot_snapshots
@@ -156,29 +154,23 @@ def write_report(
     return index
 
 
-def _percent(value: object) -> str:
-    return "" if value in (None, "") else f"{100 * float(value):+.1f}"  # type: ignore[arg-type]
+def _percent(value: float | None) -> str:
+    return "" if value is None else f"{100 * value:+.1f}"
 
 
-def _study_table(study_csv: Path) -> list[list[str]]:
+def _study_table(study: StudyResult) -> list[list[str]]:
     """What each setting of a study costs and how far it is from the reference: the model-choice table."""
-    with open(study_csv, newline="") as stream:
-        rows = list(csv.DictReader(stream))
     table = [["setting", "status", "cells", "wall time [s]", "cost vs reference", "runout error [%]",
               "height error [%]", "profile L1 [%]"]]
-    reference = min((r for r in rows if r.get("wall_time_s") and r.get("runout_error") not in (None, "")
-                     and float(r["runout_error"]) == 0 and float(r["profile_l1_error"] or 1) == 0),
-                    key=lambda r: float(r["wall_time_s"]), default=None)
-    ref_time = float(reference["wall_time_s"]) if reference else None
-    for r in rows:
-        setting = setting_label(float(r["cell_size_m"]), float(r["max_courant"]), r.get("variant") or "")
-        wall = float(r["wall_time_s"]) if r.get("wall_time_s") else None
+    ref_time = study.reference.wall_time_s
+    for r in study.rows:
+        is_reference = r.label == study.reference.label
         table.append([
-            setting + (" (reference)" if r is reference else ""), r["status"], r.get("cells") or "",
-            f"{wall:.1f}" if wall is not None else "",
-            f"{wall / ref_time:.2g}x" if wall is not None and ref_time else "",
-            _percent(r.get("runout_error")), _percent(r.get("final_height_error")),
-            "" if r.get("profile_l1_error") in (None, "") else f"{100 * float(r['profile_l1_error']):.1f}",
+            r.label + (" (reference)" if is_reference else ""), r.status, "" if r.cells is None else str(r.cells),
+            f"{r.wall_time_s:.1f}" if r.wall_time_s is not None else "",
+            f"{r.wall_time_s / ref_time:.2g}x" if r.wall_time_s is not None and ref_time else "",
+            _percent(r.runout_error), _percent(r.final_height_error),
+            "" if r.profile_l1_error is None else f"{100 * r.profile_l1_error:.1f}",
         ])
     return table
 
@@ -187,26 +179,21 @@ def _study_figures(dirs: Sequence[Path], out_dir: Path) -> list[Figure]:
     """The speed-against-accuracy chart of each `foampile study` folder among ``dirs``, with its table."""
     figures = []
     for d in dirs:
-        if not (d / STUDY_JSON).is_file():
+        study = read_study(d)
+        if study is None:
             continue
-        study = json.loads((d / STUDY_JSON).read_text())
         file = f"study_{_safe_file_name(d.name)}.png"
         shutil.copyfile(d / STUDY_PNG, out_dir / file)
-        ref, choice = study["reference"], study["cheapest_within_tolerance"]
-
-        def setting(row: dict) -> str:
-            variant = f", {row['variant']}" if row.get("variant") else ""
-            return f"{1000 * row['cell_size_m']:g} mm cells, max Courant {row['max_courant']:g}{variant}"
-
-        named = (f"The cheapest run within {100 * study['tolerance']:g} % of the reference in runout and final height: "
-                 f"{setting(choice)}, {choice['wall_time_s']:.1f} s." if choice else
-                 f"No run is within {100 * study['tolerance']:g} % of the reference.")
+        ref, choice = study.reference, study.choice
+        named = (f"The cheapest run within {100 * study.tolerance:g} % of the reference in runout and final height: "
+                 f"{choice.label}, {choice.wall_time_s:.1f} s." if choice else
+                 f"No run is within {100 * study.tolerance:g} % of the reference.")
         figures.append(Figure(file, f"Speed against accuracy: {d.name}",
                               f"Each run's error in runout, final height and profile (L1) against the reference "
-                              f"({setting(ref)}, {ref['wall_time_s']:.1f} s), against its wall time to rest; the dashed "
+                              f"({ref.label}, {ref.wall_time_s:.1f} s), against its wall time to rest; the dashed "
                               f"line is the Pareto front. {named} The table: what each setting costs (serial wall time "
-                              "to rest) and how far it is from the reference (study.csv).",
-                              _study_table(d / STUDY_CSV) if (d / STUDY_CSV).is_file() else None))
+                              f"to rest) and how far it is from the reference ({STUDY_CSV}).",
+                              _study_table(study) if study.rows else None))
     return figures
 
 

@@ -52,6 +52,7 @@ class Summary:
     # runouts those layers give. Defaults, so that a summary written before they existed reads.
     width_spread_m: float | None = None
     runout_spread_m: float | None = None
+    cpu_time_s: float | None = None  # the solver's own, summed over the run's segments
 
     @property
     def kind(self) -> str:
@@ -139,6 +140,7 @@ def summarise(
         scene=scene_to_dict(resolved.scene),
         width_spread_m=width_spread,
         runout_spread_m=runout_spread,
+        cpu_time_s=record.cpu_time_s if record else None,
     )
 
 

@@ -27,6 +27,7 @@ class Progress:
     peak_speed: float = 0.0
     front: float = 0.0
     steps: int = 0
+    cpu_time: float = 0.0  # [s] the solver's, since it started
     rest_since: float | None = None
 
     def update(self, line: str) -> bool:
@@ -41,6 +42,8 @@ class Progress:
             self.courant = parsed.values[0]
         elif parsed.kind == "delta_t":
             self.delta_t = parsed.values[0]
+        elif parsed.kind == "execution":
+            self.cpu_time = parsed.values[0]
         elif parsed.kind == "rest_since":
             self.rest_since = parsed.values[0]
         elif parsed.kind == GRAINS_AT_REST:

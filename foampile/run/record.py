@@ -31,6 +31,11 @@ class RunRecord:
     ranks: int = 1
     openfoam_version: str | None = None
     library: str | None = None  # the libfoampile.so the case ran with (its folder is its source hash)
+    # The solver's own CPU time (less load-dependent than the wall time); steps, wall and CPU time
+    # are sums over the run's segments (a run interrupted and continued is one run). Defaults, so
+    # that a record written before they existed reads.
+    cpu_time_s: float | None = None
+    segments: int = 1
 
     @property
     def ok(self) -> bool:

@@ -25,6 +25,7 @@ from .status import Status
 
 # What a restart reads from the latest written time, besides the phase field.
 RESTART_FIELDS = ("U", "p_rgh")
+SOLVER_LOG = "log.interFoam"
 
 
 class RunFailed(FoampileError):
@@ -62,6 +63,30 @@ def set_aside_incomplete_times(case_dir: Path, report: Callable[[str], None]) ->
                     aside, n = folder.with_name(f"{name}.incomplete{n}"), n + 1
                 os.replace(folder, aside)
         report(f"t = {name} s was written only in part (an interrupted run): set aside as {name}.incomplete")
+
+
+def earlier_segments(case_dir: Path) -> list[Path]:
+    """The logs of the solver runs an interrupted or failed run left, oldest first
+    (``log.interFoam.1``, ``.2``, ...): the run continues from them and costs them too."""
+    found = []
+    for path in Path(case_dir).glob(f"{SOLVER_LOG}.*"):
+        if path.suffix[1:].isdigit():
+            found.append((int(path.suffix[1:]), path))
+    return [path for _, path in sorted(found)]
+
+
+def _keep_earlier_segment(case_dir: Path) -> files.SolverCost:
+    """Keep the log of a solver run that did not end the case's run (it is overwritten otherwise),
+    and return what all earlier segments cost."""
+    earlier = earlier_segments(case_dir)
+    if (case_dir / SOLVER_LOG).is_file():
+        kept = case_dir / f"{SOLVER_LOG}.{len(earlier) + 1}"
+        os.replace(case_dir / SOLVER_LOG, kept)
+        earlier.append(kept)
+    cost = files.NO_COST
+    for log in earlier:
+        cost = cost + files.solver_cost(log)
+    return cost
 
 
 def _decompose(case_dir: Path, ranks: int, report: Callable[[str], None]) -> float:
@@ -157,12 +182,13 @@ def _run(
             if (failure := failures.check_step(progress, resolved.limits, resolved.grain_volume)) is not None:
                 raise _Stop(failure)
 
+    earlier = _keep_earlier_segment(case_dir)
     ranks_text = f" on {ranks} ranks" if ranks > 1 else ""
     report(f"interFoam{ranks_text}: running to rest or t = {numerics.end_time:g} s")
     failure: failures.Failure | None = None
     tail = None
     try:
-        tools["interFoam"] = run_tool(case_dir, solver_command(ranks), on_line, log_name="log.interFoam")
+        tools["interFoam"] = run_tool(case_dir, solver_command(ranks), on_line, log_name=SOLVER_LOG)
     except _Stop as stop:
         failure = stop.failure
     except ToolFailed as crash:
@@ -172,15 +198,16 @@ def _run(
     if failure is None and progress.rest_since is None:
         failure = failures.creeping(numerics.end_time, progress.peak_speed, resolved.rest_speed)
     if failure is not None and tail is None:
-        tail = log_tail(case_dir / "log.interFoam")
+        tail = log_tail(case_dir / SOLVER_LOG)
     record = RunRecord(
         status=Status.AT_REST if failure is None else failure.kind,
         simulated_time_s=progress.time,
-        steps=progress.steps,
-        wall_time_s=time.monotonic() - started,
+        steps=earlier.steps + progress.steps,
+        wall_time_s=earlier.clock_time_s + time.monotonic() - started,
         # From the whole record rather than the log: a continued run's rest detector starts again.
-        time_to_rest_s=time_to_rest(files.read_grains_at_rest(case_dir), resolved.rest_speed, resolved.rest_check_from)
-        if failure is None else None,
+        # (The log's own word, should the record ever lack this segment.)
+        time_to_rest_s=(time_to_rest(files.read_grains_at_rest(case_dir), resolved.rest_speed, resolved.rest_check_from)
+                        or progress.rest_since) if failure is None else None,
         cells=files.cell_count(case_dir),
         tools=tools,
         reason=None if failure is None else failure.reason,
@@ -188,6 +215,8 @@ def _run(
         ranks=ranks,
         openfoam_version=openfoam_version,
         library=next(iter(files.case_libraries(case_dir)), None),
+        cpu_time_s=earlier.cpu_time_s + progress.cpu_time,
+        segments=1 + len(earlier_segments(case_dir)),
     )
     write_run_record(case_dir, record)
     if failure is not None:

@@ -11,13 +11,13 @@ from .grid import ASPECT_RATIO, Axis, Base, Point, build_grid, parse_vary, pile_
 from .local import default_jobs, run_sweep, sweep_exit_code
 from .plan import SWEEP_FILE, SweepPlan, is_sweep, plan_sweep, read_plan
 from .accuracy import setting_label
-from .speed_accuracy import STUDY_CSV, STUDY_JSON, STUDY_PNG, Setting, run_study, settings_grid
+from .speed_accuracy import STUDY_CSV, STUDY_JSON, STUDY_PNG, Setting, StudyResult, read_study, run_study, settings_grid
 from .table import RESULTS_FILE, format_result
 from .worker import CASE_STATUS_FILE, CaseResult
 
 __all__ = [
     "ASPECT_RATIO", "CASE_STATUS_FILE", "RESULTS_FILE", "STUDY_CSV", "STUDY_JSON", "STUDY_PNG", "SWEEP_FILE", "Axis", "Base",
-    "CaseResult", "Point", "Setting", "SweepPlan", "build_grid", "default_jobs", "format_result", "is_sweep",
-    "parse_vary", "pile_for_aspect_ratio", "plan_sweep", "read_plan", "run_study", "run_sweep", "setting_label", "settings_grid",
+    "CaseResult", "Point", "Setting", "StudyResult", "SweepPlan", "build_grid", "default_jobs", "format_result", "is_sweep",
+    "parse_vary", "pile_for_aspect_ratio", "plan_sweep", "read_plan", "read_study", "run_study", "run_sweep", "setting_label", "settings_grid",
     "sweep_exit_code",
 ]

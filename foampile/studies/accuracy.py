@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+import typing
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -23,6 +25,27 @@ class StudyRow:
     profile_l1_error: float | None = None
     pareto: bool = False
     variant: str = ""  # the other keys varied, e.g. slot_model=wall_friction ("" when none)
+
+    @property
+    def label(self) -> str:
+        return setting_label(self.cell_size_m, self.max_courant, self.variant)
+
+    @classmethod
+    def from_text(cls, values: dict[str, str]) -> "StudyRow":
+        """A row as study.csv holds it (every value text, "" for none)."""
+        hints = typing.get_type_hints(cls)
+        typed: dict[str, object] = {}
+        for f in dataclasses.fields(cls):
+            text, kind = values.get(f.name, ""), hints[f.name]
+            if kind is str or f.name not in values:
+                typed[f.name] = text if kind is str else f.default
+            elif kind is bool:
+                typed[f.name] = text == "True"
+            elif text == "":
+                typed[f.name] = None
+            else:
+                typed[f.name] = int(float(text)) if int in typing.get_args(kind) or kind is int else float(text)
+        return cls(**typed)  # type: ignore[arg-type]
 
 
 def setting_label(cell_size_m: float, max_courant: float, variant: str = "") -> str:

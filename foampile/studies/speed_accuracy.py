@@ -167,6 +167,33 @@ def run_study(
     return result
 
 
+@dataclass(frozen=True)
+class StudyResult:
+    """What a study folder holds: every setting's row (study.csv) and the reference and the choice
+    it made (study.json)."""
+
+    scene: str
+    tolerance: float
+    rows: list[StudyRow]
+    reference: StudyRow
+    choice: StudyRow | None
+
+
+def read_study(out_dir: Path) -> StudyResult | None:
+    """A study folder's result, or None if it holds none (not a study, or not finished)."""
+    out_dir = Path(out_dir)
+    if not (out_dir / STUDY_JSON).is_file():
+        return None
+    study = json.loads((out_dir / STUDY_JSON).read_text())
+    rows = []
+    if (out_dir / STUDY_CSV).is_file():
+        with open(out_dir / STUDY_CSV, newline="") as stream:
+            rows = [StudyRow.from_text(r) for r in csv.DictReader(stream)]
+    choice = study["cheapest_within_tolerance"]
+    return StudyResult(study["scene"], study["tolerance"], rows, StudyRow(**study["reference"]),
+                       StudyRow(**choice) if choice else None)
+
+
 def _row(setting: Setting, result: CaseResult) -> StudyRow:
     s = result.summary if result.status == Status.AT_REST else None
     return StudyRow(

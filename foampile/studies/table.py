@@ -12,7 +12,7 @@ from .worker import CaseResult
 
 RESULTS_FILE = "sweep.csv"
 RESULT_COLUMNS = (
-    "status", "runout_m", "final_height_m", "time_to_rest_s", "t_final_s", "wall_time_s",
+    "status", "runout_m", "final_height_m", "time_to_rest_s", "t_final_s", "wall_time_s", "time_steps", "cpu_time_s",
     "grain_volume_error", "cells", "reason",
 )
 
@@ -26,6 +26,8 @@ def result_row(result: CaseResult) -> dict[str, Any]:
         "time_to_rest_s": s.time_to_rest_s if s else None,
         "t_final_s": s.t_final_s if s else None,
         "wall_time_s": s.wall_time_s if s else None,
+        "time_steps": s.time_steps if s else None,
+        "cpu_time_s": s.cpu_time_s if s else None,
         "grain_volume_error": s.grain_volume_error if s else None,
         "cells": s.cells if s else None,
         "reason": result.reason,

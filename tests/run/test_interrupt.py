@@ -35,7 +35,7 @@ def solvers_in(case: Path) -> list[int]:
     return pids
 
 
-def start_run(case: Path) -> subprocess.Popen[str]:
+def start_run(case: Path, until: str = "\nTime = 0.06") -> subprocess.Popen[str]:
     # As from a terminal: a test session started in the background (`nohup ... &`, a CI runner)
     # has SIGINT ignored, the child would inherit that, and Python would then ignore Ctrl-C too.
     process = subprocess.Popen([sys.executable, "-m", "foampile", "run", str(case)],
@@ -45,7 +45,7 @@ def start_run(case: Path) -> subprocess.Popen[str]:
     deadline = time.monotonic() + 120
     # Wait until the solver has written at least one time folder past the start.
     while time.monotonic() < deadline:
-        if log.is_file() and "\nTime = 0.06" in log.read_text(errors="replace"):
+        if log.is_file() and until in log.read_text(errors="replace"):
             return process
         time.sleep(0.2)
     process.kill()
@@ -79,6 +79,25 @@ def test_interrupted_run_stops_its_solver_and_continues(tmp_path: Path, library:
     assert record.ok
 
 
+def test_a_run_killed_before_its_first_write_runs_again_to_rest_and_post_agrees(tmp_path: Path,
+                                                                                 library: Path) -> None:
+    case = tmp_path / "c"
+    write_case(load_scene(preset="case-i"), case, library)  # fields written every 0.05 s
+    process = start_run(case, until="\nTime = 0.01")
+    process.send_signal(signal.SIGTERM)
+    assert process.wait(timeout=30) == 130
+    wait_gone(case)
+    assert not [t for t in (case.iterdir()) if t.name[:1].isdigit() and t.name != "0"], "killed before a write"
+    again = subprocess.run([sys.executable, "-m", "foampile", "run", str(case)], capture_output=True, text=True,
+                           timeout=300)
+    assert again.returncode == 0 and "Traceback" not in again.stderr, again.stderr
+    assert (case / "postProcessing/grainsAtRest/0/grainsAtRest_0.dat").is_file(), "the rerun's table beside the first"
+    record = read_run_record(case)
+    assert record.status == "at_rest" and record.time_to_rest_s is not None
+    summary = post_process(case, report=lambda m: None)
+    assert summary.at_rest and summary.time_to_rest_s == pytest.approx(record.time_to_rest_s)
+
+
 def test_a_resumed_run_reports_the_rest_and_history_of_an_uninterrupted_one(tmp_path: Path, library: Path) -> None:
     scene = load_scene(preset="case-i", overrides=["numerics.write_interval=0.02"])
     whole = tmp_path / "whole"
@@ -98,6 +117,14 @@ def test_a_resumed_run_reports_the_rest_and_history_of_an_uninterrupted_one(tmp_
     # The restart reads fields written to 8 digits, so the two runs part in the last digits only.
     assert resumed.time_to_rest_s == pytest.approx(uninterrupted.time_to_rest_s, abs=0.005)
     assert resumed.runout_m == pytest.approx(uninterrupted.runout_m, abs=1e-3)
+    # Its cost is the sum of its segments: every step computed, the steps computed again included,
+    # and the interrupted segment's time (it used to record its last segment only).
+    record = read_run_record(parted)
+    assert record.segments == 2 and (parted / "log.interFoam.1").is_file()
+    first = (parted / "log.interFoam.1").read_text().count("\nTime = ")
+    assert first > 0 and resumed.time_steps == first + (parted / "log.interFoam").read_text().count("\nTime = ")
+    assert resumed.time_steps >= uninterrupted.time_steps
+    assert resumed.cpu_time_s is not None and resumed.cpu_time_s > 0
     a, b = read_history(whole), read_history(parted)
     assert np.all(np.diff(b["time_s"]) > 0), "every step once, in order"
     assert b["time_s"][0] == a["time_s"][0] and b["time_s"][-1] >= resumed.time_to_rest_s

@@ -118,3 +118,23 @@ def test_study_command_charts_and_names_the_cheapest(tmp_path: Path, library: Pa
     # ... with what each setting cost and how far it is from the reference, one row each.
     table = html.split('<table class="study">')[1].split("</table>")[0]
     assert table.count("<tr>") == 1 + 4 and "(reference)" in table and "cost vs reference" in table
+
+
+def test_a_study_is_read_back_as_it_was_written(tmp_path: Path) -> None:
+    from dataclasses import asdict
+
+    from foampile.studies import read_study
+    from foampile.studies.speed_accuracy import STUDY_JSON, _write_csv
+
+    rows = [StudyRow(0.01, 0.25, "at_rest", cells=540, steps=180, wall_time_s=1.5, runout_m=0.3, final_height_m=0.09,
+                     runout_error=0.02, final_height_error=-0.01, profile_l1_error=0.03, pareto=True),
+            StudyRow(0.005, 0.25, "at_rest", cells=2070, steps=309, wall_time_s=4.0, runout_m=0.31, final_height_m=0.095,
+                     runout_error=0.0, final_height_error=0.0, profile_l1_error=0.0, variant="slot_model=resolved"),
+            StudyRow(0.004, 2.0, "diverged")]
+    _write_csv(tmp_path / "study.csv", rows)
+    (tmp_path / STUDY_JSON).write_text(json.dumps({"scene": "case-i", "tolerance": 0.03, "reference": asdict(rows[1]),
+                                                   "cheapest_within_tolerance": asdict(rows[0])}))
+    study = read_study(tmp_path)
+    assert study is not None and study.rows == rows and study.reference == rows[1] and study.choice == rows[0]
+    assert study.reference.label == "5 mm, Co 0.25, slot_model=resolved"
+    assert read_study(tmp_path / "elsewhere") is None

@@ -21,12 +21,15 @@ from .layout import (
     cell_count, data_root, has_mesh, processor_count, processor_roots, time_folder_complete, time_value,
     written_times,
 )
-from .logs import GRAINS_AT_REST, GRAINS_AT_REST_COLUMNS, LogLine, parse_log_line, read_grains_at_rest, solver_iterations
+from .logs import (
+    GRAINS_AT_REST, GRAINS_AT_REST_COLUMNS, NO_COST, LogLine, SolverCost, grains_at_rest_segments, parse_log_line,
+    read_grains_at_rest, solver_cost, solver_iterations,
+)
 
 __all__ = [
-    "GRAINS_AT_REST", "GRAINS_AT_REST_COLUMNS", "LogLine", "case_libraries", "cell_count",
-    "data_root", "field_classes", "foam_number", "has_mesh", "parse_log_line",
+    "GRAINS_AT_REST", "GRAINS_AT_REST_COLUMNS", "LogLine", "NO_COST", "SolverCost", "case_libraries", "cell_count",
+    "data_root", "field_classes", "foam_number", "grains_at_rest_segments", "has_mesh", "parse_log_line",
     "processor_count", "processor_roots", "read_cell_fields", "read_dictionary", "read_grains_at_rest",
-    "read_header", "read_scalar", "read_vector", "set_entries", "solver_iterations", "time_folder_complete",
+    "read_header", "read_scalar", "read_vector", "set_entries", "solver_cost", "solver_iterations", "time_folder_complete",
     "time_value", "write_text", "written_times",
 ]

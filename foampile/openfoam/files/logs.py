@@ -33,6 +33,8 @@ _LOG_PATTERNS = {
     "time": re.compile(r"^Time = ([-+0-9.eE]+)\s*$"),
     "courant": re.compile(r"^Courant Number mean: \S+ max: " + _NUMBER),
     "delta_t": re.compile(r"^deltaT = " + _NUMBER),
+    # After every step: the solver's CPU time and wall-clock time since it started.
+    "execution": re.compile(r"^ExecutionTime = ([-+0-9.eE]+) s\s+ClockTime = ([-+0-9.eE]+) s"),
     "rest_since": re.compile(rf"^{GRAINS_AT_REST} \S+: grains at rest since t = (\S+) s"),
     GRAINS_AT_REST: re.compile(
         rf"^{GRAINS_AT_REST} \S+: " + " ".join(f"{column} (\\S+)" for column, _ in GRAINS_AT_REST_COLUMNS)
@@ -45,7 +47,7 @@ class LogLine:
     """One line of interFoam's output that foampile reads: its kind and its numbers (or the name of
     the dictionary it re-read)."""
 
-    kind: str  # time, courant, delta_t, rest_since, grainsAtRest or re_read
+    kind: str  # time, courant, delta_t, execution, rest_since, grainsAtRest or re_read
     values: tuple[float, ...] = ()
     name: str = ""
 
@@ -57,6 +59,38 @@ def parse_log_line(line: str) -> LogLine | None:
     if m := _RE_READ.search(line):  # after the name of the function that printed it
         return LogLine("re_read", name=m.group(1))
     return None
+
+
+@dataclass(frozen=True)
+class SolverCost:
+    """What one solver run (a segment of a case's run) cost, from its log."""
+
+    steps: int
+    cpu_time_s: float
+    clock_time_s: float
+
+    def __add__(self, other: "SolverCost") -> "SolverCost":
+        return SolverCost(self.steps + other.steps, self.cpu_time_s + other.cpu_time_s,
+                          self.clock_time_s + other.clock_time_s)
+
+
+NO_COST = SolverCost(0, 0.0, 0.0)
+
+
+def solver_cost(log: Path) -> SolverCost:
+    """The steps a solver log shows and the CPU and clock time of its last step (what it cost up to
+    where it ended, an interrupted run included)."""
+    steps, cpu, clock = 0, 0.0, 0.0
+    with open(log, errors="replace") as stream:
+        for line in stream:
+            parsed = parse_log_line(line.rstrip("\n"))
+            if parsed is None:
+                continue
+            if parsed.kind == "time":
+                steps += 1
+            elif parsed.kind == "execution":
+                cpu, clock = parsed.values
+    return SolverCost(steps, cpu, clock)
 
 
 def solver_iterations(log: Path) -> dict[str, float]:
@@ -76,22 +110,34 @@ def read_grains_at_rest(case: Path) -> dict[str, np.ndarray]:
     the segments are read in order, and what an earlier segment recorded after T (steps of an
     interrupted run that were computed again) gives way to the later one. Empty if none was written.
     """
-    folder = Path(case) / "postProcessing" / GRAINS_AT_REST
-    segments = sorted(
-        ((value, entry) for entry in (folder.iterdir() if folder.is_dir() else ())
-         if (value := time_value(entry.name)) is not None and (entry / f"{GRAINS_AT_REST}.dat").is_file()),
-        key=lambda item: item[0],
-    )
     width = 1 + len(GRAINS_AT_REST_COLUMNS)
+    segments = grains_at_rest_segments(case)
     tables = []
-    for k, (start, entry) in enumerate(segments):
-        data = _read_table(entry / f"{GRAINS_AT_REST}.dat", width)
+    for k, (start, path) in enumerate(segments):
+        data = _read_table(path, width)
         if k + 1 < len(segments):
             data = data[data[:, 0] <= segments[k + 1][0] * (1 + 1e-12)]
         tables.append(data)
     data = np.concatenate(tables) if tables else np.zeros((0, width))
     names = ["time_s", *(name for _, name in GRAINS_AT_REST_COLUMNS)]
     return {name: data[:, i] for i, name in enumerate(names)} if len(data) else {}
+
+
+def grains_at_rest_segments(case: Path) -> list[tuple[float, Path]]:
+    """Every table grainsAtRest wrote, as (start time, file), in the order they were written.
+
+    A run started again from the same time (one killed before its first write, then rerun from 0)
+    writes into the same folder: OpenFOAM keeps the earlier ``grainsAtRest.dat`` and names the new
+    table ``grainsAtRest_<start>.dat``. The later of two tables of one start is the one that counts.
+    """
+    folder = Path(case) / "postProcessing" / GRAINS_AT_REST
+    found = []
+    for entry in folder.iterdir() if folder.is_dir() else ():
+        if (start := time_value(entry.name)) is None or not entry.is_dir():
+            continue
+        for table in entry.glob(f"{GRAINS_AT_REST}*.dat"):
+            found.append((start, table.stat().st_mtime_ns, table.name != f"{GRAINS_AT_REST}.dat", table))
+    return [(start, table) for start, *_, table in sorted(found, key=lambda item: item[:3])]
 
 
 def _read_table(path: Path, width: int) -> np.ndarray:
