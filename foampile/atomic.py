@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
+import tempfile
 from pathlib import Path
 from typing import Any, Callable
 
@@ -20,6 +22,34 @@ def write_atomically(path: Path, write: Callable[[Path], None]) -> None:
         os.replace(partial, path)
     finally:
         partial.unlink(missing_ok=True)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def staging_folder(target: Path) -> Path:
+    """A new hidden folder beside ``target`` to build it in, as the user's umask says (mkdtemp's is private)."""
+    target.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
+    staging.chmod(0o777 & ~_umask())
+    return staging
+
+
+def replace_folder(staging: Path, target: Path) -> None:
+    """Put a complete ``staging`` folder in ``target``'s place; an old ``target`` is removed only once
+    the new one is there, so an interruption leaves one or the other, whole."""
+    if target.exists() and any(target.iterdir()):
+        old = Path(tempfile.mkdtemp(prefix=f".{target.name}.replaced.", dir=target.parent))
+        os.replace(target, old / target.name)
+        os.replace(staging, target)
+        shutil.rmtree(old)
+    else:
+        if target.exists():
+            target.rmdir()
+        os.replace(staging, target)
 
 
 def write_json(path: Path, data: Any) -> None:

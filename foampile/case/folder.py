@@ -8,24 +8,17 @@ or a complete new one. ``read_case`` is how every later stage learns what the ca
 from __future__ import annotations
 
 import json
-import os
 import shutil
 import stat
-import tempfile
 from pathlib import Path
 
+from ..atomic import replace_folder, staging_folder
 from ..errors import ConfigError, FoampileError
 from ..openfoam.files import write_text
 from ..scene import ResolvedScene, Scene, mesh_for, resolve
 from .experiment import attach_scene_experiment
 from .lock import case_lock
 from .render import CASE_FILE, render_case
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 def check_target(case_dir: Path, force: bool) -> None:
@@ -99,26 +92,18 @@ def write_case(scene: Scene, case_dir: Path, library: Path, *, force: bool = Fal
     check_target(case_dir, force)
     resolved = resolve(scene)
     files = render_case(resolved, library)
-    case_dir.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{case_dir.name}.", dir=case_dir.parent))
+    staging = staging_folder(case_dir)
     try:
-        # mkdtemp makes a private folder; a case is an ordinary one, as the user's umask says.
-        staging.chmod(0o777 & ~_umask())
         for name, text in files.items():
             write_text(staging / name, text)
         allrun = staging / "Allrun"
-        allrun.chmod(allrun.stat().st_mode | ((stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH) & ~_umask()))
+        allrun.chmod(allrun.stat().st_mode | (stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH) & staging.stat().st_mode)
         attach_scene_experiment(staging, scene.experiment)
         if case_dir.exists() and any(case_dir.iterdir()):
             with case_lock(case_dir, "setup --force"):
-                old = Path(tempfile.mkdtemp(prefix=f".{case_dir.name}.replaced.", dir=case_dir.parent))
-                os.replace(case_dir, old / case_dir.name)
-                os.replace(staging, case_dir)
-            shutil.rmtree(old)
+                replace_folder(staging, case_dir)
         else:
-            if case_dir.exists():
-                case_dir.rmdir()
-            os.replace(staging, case_dir)
+            replace_folder(staging, case_dir)
     finally:
         if staging.exists():
             shutil.rmtree(staging)

@@ -15,12 +15,14 @@
 from __future__ import annotations
 
 import datetime
+import os
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from .._version import __version__
+from ..atomic import replace_folder, staging_folder
 from ..errors import FoampileError
 from ..scene import law_kind, laws_for
 from ..studies import ASPECT_RATIO, STUDY_CSV, STUDY_PNG, StudyResult, SweepPlan, read_study
@@ -63,15 +65,18 @@ def _sweep_command(plan: SweepPlan, folder: str) -> str:
     return f"foampile sweep {base}{sets}{vary}{keep} --jobs {plan.jobs}{ranks} {folder}"
 
 
-def _prepare_output(out_dir: Path) -> None:
-    """Create the report folder, or clear the figures of an earlier report there; refuse any other folder."""
+def _check_output(out_dir: Path) -> None:
+    """Refuse a report folder that holds anything but an earlier report."""
+    if out_dir.exists() and not out_dir.is_dir():
+        raise FoampileError(f"{out_dir} is a file, not a folder: choose another -o folder")
     if out_dir.exists() and any(out_dir.iterdir()):
         index = out_dir / INDEX
         if not index.is_file() or GENERATOR.split(" ")[0] not in index.read_text(errors="replace")[:2000]:
             raise FoampileError(f"{out_dir} exists and is not a foampile report: choose another -o folder")
-        for old in list(out_dir.glob("*.png")) + [out_dir / RESULTS_CSV]:
-            old.unlink(missing_ok=True)
-    out_dir.mkdir(parents=True, exist_ok=True)
+
+
+def _generated(name: str) -> bool:
+    return name.endswith(".png") or name in (INDEX, RESULTS_CSV)
 
 
 def _safe_file_name(name: str) -> str:
@@ -91,14 +96,38 @@ def write_report(
     """Write ``out_dir/index.html``, its figures and ``results.csv``; returns the HTML's path.
 
     ``experiment`` (a CSV of x_m, h_m with ``citation`` or its own citation line) is compared with
-    every run in place of the measurements attached to the cases.
+    every run in place of the measurements attached to the cases. The report is made in a folder
+    beside ``out_dir`` and put in its place when complete: a failure leaves the earlier report (or
+    nothing), never half of one. Files of the user's in an earlier report's folder are kept.
     """
     out_dir = Path(out_dir)
     collection = load_collection([Path(d) for d in dirs], experiment, citation)
-    runs = collection.with_results
-    if not runs:
+    if not collection.with_results:
         raise FoampileError("no run to report has results: " + "; ".join(f"{r.name}: {r.status}" for r in collection.runs))
-    _prepare_output(out_dir)
+    _check_output(out_dir)
+    staging = staging_folder(out_dir)
+    try:
+        _write_report(collection, [Path(d) for d in dirs], staging, title, dead_zone_speed, report)
+        moved = []
+        for kept in out_dir.iterdir() if out_dir.is_dir() else ():
+            if not _generated(kept.name) and not (staging / kept.name).exists():
+                os.replace(kept, staging / kept.name)
+                moved.append(kept.name)
+        try:
+            replace_folder(staging, out_dir)
+        except BaseException:
+            for name in moved:  # back where they were, before the staging folder goes
+                os.replace(staging / name, out_dir / name)
+            raise
+    finally:
+        if staging.exists():
+            shutil.rmtree(staging)
+    return out_dir / INDEX
+
+
+def _write_report(collection: Collection, dirs: Sequence[Path], out_dir: Path, title: str | None,
+                  dead_zone_speed: float | None, report: Callable[[str], None]) -> None:
+    runs = collection.with_results
 
     figures: list[Figure] = []
     figures.append(Figure(plot_final_profiles(out_dir / "final_profiles.png", collection), "Final deposits",
@@ -124,7 +153,7 @@ def write_report(
                           "cylinder, rho g pi L^2 H^2 / 2, for an axisymmetric column). The front is the "
                           "farthest cell in the grains (alpha > 0.5) at every time step, from post/history.csv; it runs "
                           "ahead of the runout, which counts only a deposit thicker than the runout threshold."))
-    figures += _study_figures([Path(d) for d in dirs], out_dir)
+    figures += _study_figures(dirs, out_dir)
     for r in runs:
         file, times, threshold = plot_snapshots(out_dir / f"snapshots_{_safe_file_name(r.name)}.png", r, dead_zone_speed)
         figures.append(Figure(file, f"Snapshots: {r.label}",
@@ -149,9 +178,7 @@ def write_report(
         threshold_note=_threshold_note(runs),
         results_csv=RESULTS_CSV,
     )
-    index = out_dir / INDEX
-    index.write_text(html)
-    return index
+    (out_dir / INDEX).write_text(html)
 
 
 def _percent(value: float | None) -> str:

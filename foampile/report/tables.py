@@ -38,8 +38,9 @@ def _number(value: float | None, source: str, key: str, case: str, scale: float 
 
 
 def _difference(model: float | None, measured: float | None, key: str, case: str) -> Cell:
-    """(model - measured) / measured in %, both numbers named so the cell can be checked."""
-    if model is None or measured is None:
+    """(model - measured) / measured in %, both numbers named so the cell can be checked; empty
+    where the measurement is zero (no relative difference to it)."""
+    if model is None or measured is None or measured == 0:
         return Cell("", {}, "num empty")
     value = (model - measured) / measured
     return Cell(format(100 * value, "+.1f"), {

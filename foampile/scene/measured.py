@@ -101,6 +101,8 @@ def read_profile_csv(path: Path, pile: Pile | None = None) -> MeasuredProfile:
         h.append(hv)
     if len(x) < 2:
         raise FoampileError(f"experiment profile {path}: needs at least two rows of data")
+    if not any(h):
+        raise FoampileError(f"experiment profile {path}: h_m is 0 on every row, which is no deposit")
     profile = MeasuredProfile(np.array(x), np.array(h), citation, path)
     if pile is not None:
         check_units(profile, pile)

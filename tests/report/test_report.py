@@ -310,6 +310,44 @@ def test_a_folder_that_is_not_a_report_is_not_overwritten(friction_sweep: Path, 
     assert (tmp_path / "notes.txt").read_text() == "keep"
 
 
+def test_a_measurement_of_no_deposit_is_one_line_and_leaves_no_folder(friction_sweep: Path, tmp_path: Path) -> None:
+    zeros = tmp_path / "zeros.csv"
+    zeros.write_text("# citation: nothing\nx_m,h_m\n0,0\n0.1,0\n0.2,0\n")
+    out = tmp_path / "r"
+    result = subprocess.run([sys.executable, "-m", "foampile", "report", str(friction_sweep), "--experiment", str(zeros),
+                             "-o", str(out)], capture_output=True, text=True)
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert result.stderr.strip().endswith("h_m is 0 on every row, which is no deposit")
+    assert not out.exists()
+    # A deposit thinner than the runout threshold everywhere has a runout of 0: no relative difference.
+    thin = tmp_path / "thin.csv"
+    thin.write_text("# citation: a film\nx_m,h_m\n0,0.0005\n0.1,0.0002\n0.2,0\n")
+    foampile("report", str(friction_sweep), "--experiment", str(thin), "-o", str(out))
+    assert "runout vs experiment" in (out / "index.html").read_text()
+
+
+def test_a_report_that_fails_half_way_leaves_no_half_folder(friction_sweep: Path, tmp_path: Path,
+                                                              monkeypatch: pytest.MonkeyPatch) -> None:
+    import foampile.report.page as page
+    from foampile.errors import FoampileError
+    from foampile.report import write_report
+
+    out = tmp_path / "r"
+
+    def fails(*args: object, **kwargs: object) -> str:
+        raise FoampileError("a figure failed")
+
+    monkeypatch.setattr(page, "plot_history", fails)  # after the first figures are written
+    with pytest.raises(FoampileError):
+        write_report([friction_sweep], out, report=lambda m: None)
+    assert not out.exists() and not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+    monkeypatch.undo()
+    write_report([friction_sweep], out, report=lambda m: None)  # the retry is not blocked
+    (out / "my-notes.txt").write_text("keep")
+    write_report([friction_sweep], out, report=lambda m: None)  # a second report in its place keeps the user's file
+    assert (out / "index.html").is_file() and (out / "my-notes.txt").read_text() == "keep"
+
+
 def screenshot(index: Path, tmp_path: Path, name: str) -> np.ndarray:
     import matplotlib.image
 
