@@ -35,6 +35,10 @@ def plot_study(
     if choice:
         ax.scatter([choice.wall_time_s], [max(worst_error(choice), floor)], s=160, facecolors="none",
                    edgecolors="C3", lw=2, label="cheapest within tolerance")
+    if not compared:  # no other run came to rest: an empty chart, still on log axes
+        ax.set_xlim((reference.wall_time_s or 1.0) / 3, (reference.wall_time_s or 1.0) * 3)
+        ax.set_ylim(floor, 1.0)
+        ax.text(0.5, 0.5, "no other run came to rest: nothing to compare", transform=ax.transAxes, ha="center")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("wall time to rest [s] (serial)")

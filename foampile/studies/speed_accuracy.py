@@ -98,6 +98,11 @@ def run_study(
     """
     for setting in settings:
         check_variants([key for key, _ in setting.variant])
+    if len({s.name for s in settings}) < 2:
+        raise ConfigError(
+            "a study compares settings with the most expensive one: give at least two cell sizes (--cell-sizes),"
+            f" Courant numbers (--max-courant) or --vary values; got {len({s.name for s in settings})}"
+        )
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     ordered = sorted(settings, key=lambda s: (-s.cell_size, -s.max_courant, s.rank))
@@ -217,6 +222,8 @@ def settings_grid(
 ) -> list[Setting]:
     """Every combination of the cell sizes, the Courant numbers and the values of each other varied key."""
     check_variants([axis.key for axis in variants])
+    # A size or number given twice is one setting (0.01,0.01 is one run, not a comparison).
+    cell_sizes, max_courants = list(dict.fromkeys(cell_sizes)), list(dict.fromkeys(max_courants))
     ranked = [list(enumerate(axis.labels)) for axis in variants]
     settings = []
     for c, k, *picks in itertools.product(cell_sizes, max_courants, *ranked):

@@ -138,3 +138,24 @@ def test_a_study_is_read_back_as_it_was_written(tmp_path: Path) -> None:
     assert study is not None and study.rows == rows and study.reference == rows[1] and study.choice == rows[0]
     assert study.reference.label == "5 mm, Co 0.25, slot_model=resolved"
     assert read_study(tmp_path / "elsewhere") is None
+
+
+@pytest.mark.parametrize("cell_sizes", [[0.01], [0.01, 0.01]])
+def test_a_study_of_one_setting_is_refused_before_it_runs(tmp_path: Path, cell_sizes: list[float]) -> None:
+    from foampile.errors import ConfigError
+    from foampile.studies import Base, run_study, settings_grid
+
+    settings = settings_grid(cell_sizes, [0.25])
+    assert len(settings) == 1
+    with pytest.raises(ConfigError, match="give at least two cell sizes"):
+        run_study(Base(None, "case-i", ()), settings, tmp_path / "s", tolerance=0.03, report=lambda m: None)
+    assert not (tmp_path / "s").exists()
+
+
+def test_the_chart_of_a_study_whose_other_runs_all_failed_is_drawn(tmp_path: Path) -> None:
+    from foampile.studies.chart import plot_study
+
+    reference = StudyRow(0.005, 0.25, "at_rest", wall_time_s=4.0, runout_error=0.0, final_height_error=0.0,
+                         profile_l1_error=0.0)
+    plot_study(tmp_path / "study.png", [StudyRow(0.01, 0.25, "diverged"), reference], reference, None, 0.03, "case-i")
+    assert (tmp_path / "study.png").stat().st_size > 5_000
