@@ -66,3 +66,21 @@ def test_a_case_never_run_says_so(tmp_path: Path, library: Path, capsys: pytest.
     write_case(load_scene(preset="case-i", overrides=TINY), case, library)
     assert main(["post", str(case)]) == 2
     assert f"has not been run yet: run `foampile run {case}` first" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("ranks", [1, 2])
+def test_fields_of_a_mesh_of_fewer_than_ten_cells_are_read(tmp_path: Path, library: Path, ranks: int) -> None:
+    # OpenFOAM writes lists of ten values or fewer on one line, 9(...) and 9((...) ...), which
+    # fluidfoam reads as nothing; in a decomposed case every piece of a small mesh is such a list.
+    scene = load_scene(preset="case-i", overrides=[
+        "pile.length=0.1", "numerics.cell_size=0.05", "numerics.min_cells_across_pile=2", "domain.length=0.15",
+        "domain.height=0.15", "numerics.end_time=0.1", "numerics.write_interval=0.05"])
+    case = tmp_path / "c"
+    write_case(scene, case, library)
+    with pytest.raises(RunFailed):  # nine cells cannot come to rest in 0.1 s, nor need to here
+        run_case(case, ranks=ranks, report=lambda m: None)
+    written = case / ("processor0" if ranks > 1 else "") / "0.1" / "U"
+    assert "9((" in written.read_text() if ranks == 1 else "((" in written.read_text().split("internalField")[1][:40]
+    summary = post_process(case, report=lambda m: None)
+    assert summary.cells == 9 and summary.t_final_s == pytest.approx(0.1)
+    assert 0 < summary.final_height_m <= 0.15

@@ -35,19 +35,75 @@ def _fluidfoam(what: str, path: Path, read: Callable[[], Any]) -> np.ndarray:
         raise FoampileError(f"{path} is not a readable OpenFOAM {what} ({detail[:200]})") from None
 
 
-def read_scalar(case: Path, time_name: str, name: str) -> np.ndarray:
-    from fluidfoam import readscalar  # imported here: it prints on import and is slow to load
+# OpenFOAM writes a list of at most ten values on one line, `9(0 1 ...)` or `3((0 1 0) ...)`, which
+# fluidfoam reads as nothing (vectors) or not at all: a mesh, or a processor's piece of one, of ten
+# cells or fewer.
+_INLINE = re.compile(rb"^internalField\s+nonuniform\s+List<(scalar|vector)>\s*(\d+)\s*\(([^;]*)\)\s*;", re.M)
+_LABELS = re.compile(rb"^\s*(\d+)\s*\(([^)]*)\)", re.M)
 
-    return _fluidfoam(f"scalar field at t = {time_name}", data_root(case) / time_name / name,
-                      lambda: readscalar(str(case), time_name, name, verbose=False))
+
+def _inline(path: Path, width: int) -> np.ndarray | None:
+    """A field file's internal field written in the one-line form, as (values,) or (values, 3);
+    None if it is not in that form."""
+    try:
+        match = _INLINE.search(path.read_bytes())
+    except OSError:
+        return None
+    if match is None or (match.group(1) == b"vector") != (width == 3):
+        return None
+    try:
+        numbers = np.array(match.group(3).replace(b"(", b" ").replace(b")", b" ").split(), dtype=float)
+    except ValueError:
+        return None
+    count = int(match.group(2))
+    if numbers.size != count * width:
+        return None
+    return numbers if width == 1 else numbers.reshape(count, 3)
+
+
+def _cell_addressing(piece: Path) -> np.ndarray:
+    """Which cell of the whole mesh each cell of a processor's piece is (decomposePar's cellProcAddressing)."""
+    path = piece / "constant" / "polyMesh" / "cellProcAddressing"
+    body = path.read_bytes().split(b"}", 1)[-1]
+    match = _LABELS.search(body)
+    if match is None:
+        raise FoampileError(f"{path} is not a readable list of cells")
+    return np.array(match.group(2).split(), dtype=np.int64)
+
+
+def _read_field(case: Path, time_name: str, name: str, width: int) -> np.ndarray:
+    """A field as (cells,) or (cells, 3), through fluidfoam, or from its one-line form where fluidfoam
+    cannot read that (in any piece of a decomposed case)."""
+    from fluidfoam import readscalar, readvector  # imported here: it prints on import and is slow to load
+
+    read = readscalar if width == 1 else readvector
+    what = f"{'scalar' if width == 1 else 'vector'} field at t = {time_name}"
+
+    def fluidfoam(folder: Path) -> np.ndarray:
+        values = _fluidfoam(what, data_root(folder) / time_name / name,
+                            lambda: read(str(folder), time_name, name, verbose=False))
+        return values if width == 1 else values.T
+
+    pieces = sorted(Path(case).glob("processor[0-9]*"), key=lambda p: int(p.name[len("processor"):]))
+    if not any(_inline(root / time_name / name, width) is not None for root in pieces or [Path(case)]):
+        return fluidfoam(Path(case))
+    if not pieces:
+        return _inline(Path(case) / time_name / name, width)  # type: ignore[return-value]
+    parts = [(_cell_addressing(p), v if (v := _inline(p / time_name / name, width)) is not None else fluidfoam(p))
+             for p in pieces]
+    whole = np.zeros((sum(len(a) for a, _ in parts), 3)[: 2 if width == 3 else 1])
+    for addressing, values in parts:
+        whole[addressing] = np.broadcast_to(values, (len(addressing), 3)[: 2 if width == 3 else 1])
+    return whole
+
+
+def read_scalar(case: Path, time_name: str, name: str) -> np.ndarray:
+    return _read_field(case, time_name, name, 1)
 
 
 def read_vector(case: Path, time_name: str, name: str) -> np.ndarray:
     """A vector field as (cells, 3)."""
-    from fluidfoam import readvector
-
-    return _fluidfoam(f"vector field at t = {time_name}", data_root(case) / time_name / name,
-                      lambda: readvector(str(case), time_name, name, verbose=False)).T
+    return _read_field(case, time_name, name, 3)
 
 
 def field_classes(time_dir: Path) -> dict[str, str]:
