@@ -51,7 +51,7 @@ def cmd_setup(args: argparse.Namespace) -> int:
 def cmd_run(args: argparse.Namespace) -> int:
     from ..run import run_case
 
-    run_case(Path(args.case_dir), ranks=args.np, retry=args.retry, report=say)
+    run_case(Path(args.case_dir), ranks=args.np, retry=args.retry, oversubscribe=args.oversubscribe, report=say)
     return 0
 
 

@@ -146,7 +146,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = add("run", c.cmd_run, "mesh, fill and run a case to rest, with live progress")
     p.add_argument("case_dir", help="the case folder (made by `foampile setup`)")
     p.add_argument("--retry", action="store_true", help="run a case whose earlier run failed again, from its last written time")
-    p.add_argument("--np", type=_ranks, default=1, metavar="N", help="MPI ranks (decomposePar + mpirun), default 1")
+    p.add_argument("--np", type=_ranks, default=1, metavar="N",
+                   help="MPI ranks (decomposePar + mpirun), default 1, at most the cores; a case cut for another"
+                        " count is put back together (reconstructPar) and cut again")
+    p.add_argument("--oversubscribe", action="store_true", help="allow --np above the cores (each rank waits for one)")
 
     p = add("post", c.cmd_post, "write profiles, summary and plot of a run into CASE_DIR/post")
     p.add_argument("case_dir", help="the case folder (run by `foampile run`)")

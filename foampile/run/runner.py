@@ -19,6 +19,7 @@ from ..openfoam.install import require_openfoam
 from ..openfoam.tools import ToolFailed, log_tail, run_tool
 from ..scene import ResolvedScene
 from . import failures
+from .parallel import arrange, check_ranks, solver_command
 from .progress import Progress, ProgressPrinter, RestWatch, time_to_rest
 from .record import RUN_RECORD, RunRecord, read_run_record, write_run_record
 from .status import Status
@@ -89,34 +90,12 @@ def _keep_earlier_segment(case_dir: Path) -> files.SolverCost:
     return cost
 
 
-def _decompose(case_dir: Path, ranks: int, report: Callable[[str], None]) -> float:
-    """Cut the case into ``ranks`` pieces along x, unless it already is."""
-    pieces = files.processor_count(case_dir)
-    if pieces == ranks:
-        return 0.0
-    if pieces:
-        raise FoampileError(f"{case_dir} is decomposed for {pieces} ranks: run it with --np {pieces}")
-    report(f"decomposePar: cutting the box into {ranks} pieces")
-    started = time.monotonic()
-    files.set_entries(case_dir / "system" / "decomposeParDict",
-                      {"numberOfSubdomains": ranks, "simpleCoeffs.n": f"({ranks} 1 1)"})
-    run_tool(case_dir, ["decomposePar"])
-    return time.monotonic() - started
-
-
-def solver_command(ranks: int) -> list[str]:
-    """interFoam, serial or under mpirun (root is allowed through openfoam_env's variables)."""
-    if ranks == 1:
-        return ["interFoam"]
-    oversubscribe = ["--oversubscribe"] if ranks > (os.cpu_count() or 1) else []
-    return ["mpirun", "-np", str(ranks), *oversubscribe, "interFoam", "-parallel"]
-
-
 def run_case(
     case_dir: Path,
     *,
     ranks: int = 1,
     retry: bool = False,
+    oversubscribe: bool = False,
     report: Callable[[str], None] = print,
     progress_stream: TextIO = sys.stdout,
     status_file: Path | None = None,
@@ -131,6 +110,7 @@ def run_case(
     """
     case_dir = Path(case_dir)
     resolved = read_case(case_dir)
+    check_ranks(ranks, resolved.mesh.cells, oversubscribe=oversubscribe)
     install = require_openfoam()
     with case_lock(case_dir, "run"):
         return _run(case_dir, resolved, install.version, ranks, retry, report, progress_stream, status_file)
@@ -166,10 +146,7 @@ def _run(
         tools["setFields"] = run_tool(case_dir, ["setFields"])
     else:
         report(f"interFoam: continuing from t = {written[-1]:g} s")
-    if ranks > 1:
-        tools["decomposePar"] = _decompose(case_dir, ranks, report)
-    elif pieces := files.processor_count(case_dir):
-        raise FoampileError(f"{case_dir} is decomposed: run it with --np {pieces}")
+    tools.update(arrange(case_dir, ranks, report))
 
     numerics = resolved.scene.numerics
     progress = Progress(time=written[-1] if written else 0.0)

@@ -24,6 +24,7 @@ from typing import Any, Callable, Sequence
 from ..errors import ConfigError
 from ..openfoam.install import require_openfoam
 from ..run import Status
+from ..run.parallel import usable_cores
 from .grid import Axis, Base, Keep, Point
 from .plan import plan_sweep
 from .table import RESULTS_FILE, format_result, write_results_csv
@@ -32,10 +33,7 @@ from .worker import CASE_PROGRESS, CaseResult, read_result, worker_main
 
 def default_jobs() -> int:
     """Concurrent serial cases: one per core this process may use."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # not on Linux
-        return max(1, os.cpu_count() or 1)
+    return usable_cores()
 
 
 def check_cores(jobs: int, ranks: int) -> None:
