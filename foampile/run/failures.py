@@ -66,9 +66,19 @@ def check_step(progress: Progress, limits: FailureLimits, initial_volume: float)
     return None
 
 
-def creeping(end_time: float, final_peak_speed: float, rest_speed: float) -> Failure:
-    return Failure(
-        Status.CREEPING,
-        f"not at rest by the end-time cap t = {end_time:g} s: peak grain speed {final_peak_speed:.3g} m/s"
-        f" > rest.speed = {rest_speed:.3g} m/s (raise numerics.end_time, or see docs/model.md on creep)",
-    )
+def creeping(progress: Progress, end_time: float, rest_speed: float, rest_duration: float,
+             check_from: float) -> Failure:
+    """Not at rest by the end-time cap, and why, as the run shows it."""
+    where = f"not at rest by the end-time cap t = {end_time:g} s"
+    if progress.steps == 0:
+        why = "the solver took no time step"
+    elif progress.time < check_from:
+        why = (f"the run ended at t = {progress.time:g} s, before rest.check_from = {check_from:.3g} s, from"
+               " when the rest is checked (raise numerics.end_time)")
+    elif progress.peak_speed < rest_speed:
+        why = (f"the peak grain speed, {progress.peak_speed:.3g} m/s, was below rest.speed = {rest_speed:.3g} m/s"
+               f" at the end, but not yet for rest.duration = {rest_duration:.3g} s (raise numerics.end_time)")
+    else:
+        why = (f"peak grain speed {progress.peak_speed:.3g} m/s > rest.speed = {rest_speed:.3g} m/s"
+               " (raise numerics.end_time, or see docs/model.md on creep)")
+    return Failure(Status.CREEPING, f"{where}: {why}")

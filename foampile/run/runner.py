@@ -173,7 +173,8 @@ def _run(
     finally:
         printer(progress, final=True)
     if failure is None and progress.rest_since is None:
-        failure = failures.creeping(numerics.end_time, progress.peak_speed, resolved.rest_speed)
+        failure = failures.creeping(progress, numerics.end_time, resolved.rest_speed, resolved.rest_duration,
+                                    resolved.rest_check_from)
     if failure is not None and tail is None:
         tail = log_tail(case_dir / SOLVER_LOG)
     record = RunRecord(

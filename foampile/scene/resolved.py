@@ -16,6 +16,7 @@ from typing import Any, Mapping
 
 from .._version import __version__
 from ..errors import ConfigError
+from .derived import first_time_step, rest_check_from, rest_duration, rest_speed, runout_threshold
 from .geometry import Mesh, estimate_runout, initial_volume, mesh_for, resolved_slot, time_scale, velocity_scale
 from .schema import AUTO, GRAVITY, Scene
 from .validation import scene_from_dict, scene_to_dict
@@ -39,11 +40,6 @@ MIN_PRESSURE_CORRECTORS = 5
 # number per corrector stays about the same on every mesh (measured: a layer at rest then stays
 # hydrostatic to 1.5 % and still to 1e-4 m/s; at the full sqrt(g H), 0.9 % at 10 % more steps).
 SLOW_SPEED_FRACTION = 0.5
-# The first step: the grains start at rest, where the law's viscosity may sit at its cap before
-# the Courant numbers know of any flow. A first viscous number nu_max dt/dx^2 of 1700 (mu(I) with
-# a 100 m^2/s cap at 2.5 mm) diverged within 3 steps; 80 is the old, measured-stable limit, and
-# interFoam grows the step from there by at most 20 % per step.
-FIRST_STEP_VISCOUS_NUMBER = 80.0
 
 # What case.json's layout is; a case written in another layout is refused with a clear line.
 CASE_FORMAT = 1
@@ -147,7 +143,7 @@ def resolve(scene: Scene) -> ResolvedScene:
         return auto if value == AUTO else float(value)
 
     # The steps are set to a few digits, as a person writes a step: the solver gets these values,
-    # and case.json records them as it gets them.
+    # and case.json records them as it gets them (the first step too: derived.first_time_step).
     max_time_step = _digits(4, pick(
         scene.numerics.max_time_step,
         scene.numerics.max_courant * mesh.smallest_spacing / (SLOW_SPEED_FRACTION * velocity_scale(pile)),
@@ -165,15 +161,13 @@ def resolve(scene: Scene) -> ResolvedScene:
         time_scale=time_scale(pile),
         grain_volume=initial_volume(scene),
         slip_length=slip_length,
-        rest_speed=pick(scene.rest.speed, 0.05 * velocity_scale(pile)),
-        rest_duration=pick(scene.rest.duration, 0.5 * time_scale(pile)),
-        rest_check_from=pick(scene.rest.check_from, 2.0 * time_scale(pile)),
-        runout_threshold=pick(scene.post.runout_threshold, 0.01 * pile.height),
+        rest_speed=rest_speed(scene),
+        rest_duration=rest_duration(scene),
+        rest_check_from=rest_check_from(scene),
+        runout_threshold=runout_threshold(scene),
         bulk_alpha=BULK_ALPHA,
         max_time_step=max_time_step,
-        # A first step well inside the Courant limit; the adaptive step takes over at once.
-        initial_time_step=_digits(3, min(0.05 * mesh.smallest_spacing / velocity_scale(pile),
-                                         FIRST_STEP_VISCOUS_NUMBER * mesh.smallest_spacing**2 / scene.rheology.viscosity_cap)),
+        initial_time_step=first_time_step(scene, mesh),
         pressure_correctors=int(pick(numerics.pressure_correctors, max(correctors))),
         limits=FailureLimits(
             max_courant=10.0 * max(numerics.max_courant, numerics.max_alpha_courant),

@@ -13,7 +13,8 @@ import re
 from typing import Any, Literal, Mapping, get_args, get_origin, get_type_hints
 
 from ..errors import ConfigError
-from .geometry import box_length, mesh_for
+from .derived import first_time_step, rest_check_from, rest_speed, runout_threshold
+from .geometry import box_length, mesh_for, velocity_scale
 from .schema import AUTO, Rheology, Scene
 
 # Names that end up inside OpenFOAM dictionaries or file names: nothing that could open a new
@@ -140,6 +141,48 @@ def _check_scene(scene: Scene) -> None:
         )
     _check_rheology(scene.rheology)
     _check_geometry(scene)
+    _check_physics_and_rest(scene)
+
+
+# How far from their defaults the rest and runout thresholds may go before they stop meaning what
+# they say (defaults: 5 % of sqrt(g H), 1 % of H): grains at a quarter of the collapse's speed
+# scale are not at rest, and a deposit half the pile's height thick is no thin front.
+MAX_REST_SPEED_FRACTION = 0.25
+MAX_RUNOUT_THRESHOLD_FRACTION = 0.5
+
+
+def _check_physics_and_rest(scene: Scene) -> None:
+    """A scene whose run would end "at rest" without meaning it: each rule one line."""
+    grains, air, numerics, pile = scene.grains, scene.air, scene.numerics, scene.pile
+    if grains.density <= air.density:
+        raise ConfigError(
+            f"grains.density = {grains.density:g} kg/m^3 must exceed air.density = {air.density:g} kg/m^3:"
+            " grains lighter than the air do not collapse"
+        )
+    check_from, end = rest_check_from(scene), numerics.end_time
+    if scene.rest.check_from != AUTO and check_from >= end:
+        raise ConfigError(
+            f"rest.check_from = {check_from:g} s must be before numerics.end_time = {end:g} s: the rest is"
+            " checked from then on, so the run could never come to rest"
+        )
+    if numerics.gravity_ramp > 0 and numerics.gravity_ramp >= min(check_from, end):
+        raise ConfigError(
+            f"numerics.gravity_ramp = {numerics.gravity_ramp:g} s must end before the rest is checked"
+            f" (rest.check_from = {check_from:.3g} s) and before numerics.end_time = {end:g} s:"
+            " grains under part of gravity are not at rest"
+        )
+    speed_bound = MAX_REST_SPEED_FRACTION * velocity_scale(pile)
+    if scene.rest.speed != AUTO and rest_speed(scene) >= speed_bound:
+        raise ConfigError(
+            f"rest.speed = {rest_speed(scene):g} m/s is out of range for this pile: allowed < {speed_bound:.3g} m/s"
+            f" ({MAX_REST_SPEED_FRACTION:g} sqrt(g H); the default is 5 %)"
+        )
+    height_bound = MAX_RUNOUT_THRESHOLD_FRACTION * pile.height
+    if scene.post.runout_threshold != AUTO and runout_threshold(scene) >= height_bound:
+        raise ConfigError(
+            f"post.runout_threshold = {runout_threshold(scene):g} m is out of range for this pile: allowed"
+            f" < {height_bound:.3g} m ({MAX_RUNOUT_THRESHOLD_FRACTION:g} pile.height; the default is 1 %)"
+        )
 
 
 # The keys that mean something for a slot only: given for another kind they would be silently
@@ -198,6 +241,12 @@ def _check_mesh_size(scene: Scene) -> None:
         raise ConfigError(
             f"numerics.cell_size = {cell:g} m gives {count} cells for this pile and domain: allowed at most"
             f" numerics.max_cells = {scene.numerics.max_cells} (raise it, or choose a larger cell size)"
+        )
+    first = first_time_step(scene, mesh)
+    if scene.numerics.end_time < first:
+        raise ConfigError(
+            f"numerics.end_time = {scene.numerics.end_time:g} s is shorter than the first time step"
+            f" ({first:.3g} s): allowed >= {first:.3g} s"
         )
 
 

@@ -33,7 +33,7 @@ HEIGHT = 0.05  # [m]
 SCENE = [
     f"pile.height={HEIGHT}", "pile.length=0.05", "domain.length=0.25", "domain.height=0.065",
     "numerics.end_time=0.5", "numerics.write_interval=0.25",
-    "rest.check_from=10",  # record the whole 0.5 s rather than stop at rest
+    "rest.check_from=0.49",  # checked for the last 0.01 s only, less than rest.duration: the whole 0.5 s is recorded
 ]
 MU_I = ["rheology.model=muI", "rheology.regularisation=cap"]
 # name: (scene overrides, slope [deg], holds)

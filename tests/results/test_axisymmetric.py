@@ -38,7 +38,7 @@ CONE = 0.05  # [m] the cone's height
 CONE_SCENE = [
     "geometry.kind=axisymmetric", f"pile.height={CONE}", "pile.length=0.05", "domain.length=0.2",
     "domain.height=0.065", "numerics.end_time=0.5", "numerics.write_interval=0.25",
-    "rest.check_from=10",  # record the whole 0.5 s rather than stop at rest
+    "rest.check_from=0.49",  # checked for the last 0.01 s only, less than rest.duration: the whole 0.5 s is recorded
 ]
 
 

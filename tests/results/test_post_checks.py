@@ -13,14 +13,14 @@ import pytest
 
 from foampile.case import write_case
 from foampile.cli import main
-from foampile.errors import FoampileError
+from foampile.errors import FoampileError, FoampileWarning
 from support.foam import set_internal_field
 from foampile.results import post_process
 from foampile.run import RunFailed, run_case
 from foampile.scene import load_scene
 
 pytestmark = pytest.mark.openfoam
-TINY = ["numerics.cell_size=0.01", "numerics.end_time=0.1", "numerics.write_interval=0.05", "rest.check_from=1"]
+TINY = ["numerics.cell_size=0.01", "numerics.end_time=0.1", "numerics.write_interval=0.05"]  # ends before the rest check
 
 
 @pytest.fixture(scope="module")

@@ -14,7 +14,7 @@ from foampile.results.vtk import free_surface, mesh_points_and_quads
 from foampile.run import RunFailed, run_case
 from foampile.scene import BULK_ALPHA, Mesh, load_scene
 
-TINY = ["numerics.cell_size=0.01", "numerics.end_time=0.1", "rest.check_from=1"]  # a 0.1 s run, about 1 s
+TINY = ["numerics.cell_size=0.01", "numerics.end_time=0.1"]  # a 0.1 s run, about 1 s, ended before the rest check
 
 
 def test_the_quads_are_numbered_like_blockmesh_cells() -> None:

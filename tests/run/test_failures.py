@@ -19,6 +19,7 @@ import pytest
 from foampile.case import write_case
 from foampile.scene import load_scene
 from foampile.run import Progress, RunFailed, check_step, read_run_record, run_case
+from foampile.run.failures import creeping
 from foampile.scene import resolve
 
 pytestmark = pytest.mark.openfoam
@@ -67,3 +68,15 @@ def test_divergence_signs_are_recognised(bad: dict) -> None:
         setattr(progress, key, value)
     failure = check_step(progress, resolved.limits, resolved.grain_volume)
     assert failure is not None and failure.kind == "diverged"
+
+
+@pytest.mark.parametrize("progress, says", [
+    (Progress(time=0.1, peak_speed=0.02, steps=40), "the run ended at t = 0.1 s, before rest.check_from = 0.202 s"),
+    (Progress(time=1.5, peak_speed=0.02, steps=400), "the peak grain speed, 0.02 m/s, was below rest.speed"),
+    (Progress(time=1.5, peak_speed=0.2, steps=400), "peak grain speed 0.2 m/s > rest.speed = 0.0495 m/s"),
+    (Progress(), "the solver took no time step"),
+])
+def test_creeping_says_why_truly(progress: Progress, says: str) -> None:
+    resolved = resolve(load_scene(preset="case-i"))
+    failure = creeping(progress, 1.5, resolved.rest_speed, resolved.rest_duration, resolved.rest_check_from)
+    assert failure.kind == "creeping" and says in failure.reason

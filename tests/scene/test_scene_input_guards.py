@@ -224,3 +224,26 @@ def test_a_profile_that_is_no_regular_file_of_some_size_is_one_line(tmp_path: Pa
     assert len(lines) == 1 and lines[0].startswith(f"foampile: error: experiment.profile: experiment profile {profile}")
     assert ("larger than 10 MB" if what == "huge" else "is not a regular file") in lines[0]
     assert not (tmp_path / "c").exists()
+
+
+# ---------------------------------------------------------------------------------------------
+# Scenes whose run would end "at rest" without meaning it (issue 19, items 7 and 10)
+
+
+@pytest.mark.parametrize("override, start", [
+    ("rest.check_from=100", "rest.check_from = 100 s must be before numerics.end_time = 1.5 s"),
+    ("numerics.end_time=1e-5", "numerics.end_time = 1e-05 s is shorter than the first time step (0.000252 s)"),
+    ("numerics.gravity_ramp=100", "numerics.gravity_ramp = 100 s must end before the rest is checked"),
+    ("rest.speed=100", "rest.speed = 100 m/s is out of range for this pile: allowed < 0.248 m/s"),
+    ("post.runout_threshold=1", "post.runout_threshold = 1 m is out of range for this pile: allowed < 0.05 m"),
+    ("grains.density=0.5", "grains.density = 0.5 kg/m^3 must exceed air.density = 1 kg/m^3"),
+    ("air.density=5000", "grains.density = 2600 kg/m^3 must exceed air.density = 5000 kg/m^3"),
+])
+def test_a_scene_that_could_not_mean_at_rest_is_one_line(override: str, start: str) -> None:
+    with pytest.raises(ConfigError) as error:
+        load_scene(preset="case-i", overrides=[override])
+    assert one_line(error).startswith(start)
+
+
+def test_the_defaults_and_the_papers_ramp_pass() -> None:
+    load_scene(preset="case-i", overrides=["numerics.gravity_ramp=0.01", "rest.check_from=0.5", "rest.speed=0.1"])

@@ -205,8 +205,8 @@ def test_a_killed_sweep_stops_its_solvers_and_a_rerun_continues_them(tmp_path: P
     import time
 
     out = tmp_path / "s"
-    # rest.check_from = 100 s: the runs go on to the 1 s cap (about 2 s each at 10 mm cells).
-    args = [sys.executable, "-m", "foampile", "sweep", "--preset", "case-i", *TINY, "--set", "rest.check_from=100",
+    # rest.check_from = 0.99 s, less than rest.duration before the 1 s cap: the runs go on to it (about 2 s each at 10 mm cells).
+    args = [sys.executable, "-m", "foampile", "sweep", "--preset", "case-i", *TINY, "--set", "rest.check_from=0.99",
             "--set", "numerics.end_time=1", "--vary", "grains.friction_angle=30,38.75", str(out)]
     sweep = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     deadline = time.monotonic() + 60
