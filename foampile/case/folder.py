@@ -14,7 +14,7 @@ from pathlib import Path
 
 from ..atomic import replace_folder, staging_folder
 from ..errors import ConfigError, FoampileError
-from ..openfoam.files import write_text
+from ..openfoam.files import write_text, written_times
 from ..scene import ResolvedScene, Scene, mesh_for, resolve
 from .experiment import attach_scene_experiment
 from .lock import case_lock
@@ -108,6 +108,17 @@ def write_case(scene: Scene, case_dir: Path, library: Path, *, force: bool = Fal
         if staging.exists():
             shutil.rmtree(staging)
     return resolved
+
+
+def require_times(case_dir: Path) -> list[str]:
+    """The case's written times, 0/ (the initial fields) at least; one line saying what to do if none."""
+    times = written_times(case_dir)
+    if not times:
+        raise FoampileError(
+            f"{case_dir} has no 0/ folder (the initial fields) nor any later time to start from:"
+            " set the case up again with `foampile setup --force`"
+        )
+    return times
 
 
 def is_case(folder: Path) -> bool:

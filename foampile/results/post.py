@@ -7,17 +7,18 @@ field gives h(x) = sum_j alpha(x, y_j) dy_j, and all its fields go to the VTK ex
 from __future__ import annotations
 
 import csv
+import warnings
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
 from ..atomic import write_atomically
-from ..errors import FoampileError
+from ..errors import FoampileError, FoampileWarning
 from ..case import ALPHA_FIELD, attach, case_lock, read_case
 from ..case.experiment import PROFILE_COPY
 from ..openfoam import files
-from ..run import read_run_record
+from ..run import RunRecord, Status, read_run_record
 from ..scene import ResolvedScene
 from .deposit import plane_average
 from .figures import plot_final_profile
@@ -92,12 +93,34 @@ def check_fields(case_dir: Path, time_name: str, fields: dict[str, np.ndarray]) 
         )
 
 
+def _check_against_record(case_dir: Path, record: RunRecord | None, names: list[str], history: dict) -> None:
+    """Refuse what run.json contradicts: a run it records whose step-by-step record is gone; warn of
+    a last written time earlier than the one the run ended at (a time folder removed since)."""
+    if record is None:
+        return
+    if not history and record.steps > 0:
+        raise FoampileError(
+            f"{case_dir / 'postProcessing' / files.GRAINS_AT_REST} is missing, but run.json records a run of"
+            f" {record.steps} steps ({record.status}): without the step-by-step record there is no history nor"
+            " time to rest; restore it, or set the case up again and rerun it"
+        )
+    last = float(names[-1])
+    if record.status in (Status.AT_REST, Status.CREEPING) and last < record.simulated_time_s * (1 - 1e-6):
+        warnings.warn(
+            f"{case_dir}: run.json says the run ended at t = {record.simulated_time_s:g} s, but the last written time"
+            f" is t = {names[-1]} s (a time folder was removed?): the deposit reported is the one at t = {names[-1]} s",
+            FoampileWarning, stacklevel=3,
+        )
+
+
 def _post(case_dir: Path, resolved: ResolvedScene, report: Callable[[str], None]) -> Summary:
     mesh = resolved.mesh
     names = require_written_times(case_dir)
     record = read_run_record(case_dir)
     if record is None and [float(t) for t in names] == [0.0]:
         raise FoampileError(f"{case_dir} has not been run yet: run `foampile run {case_dir}` first")
+    history = read_history(case_dir)
+    _check_against_record(case_dir, record, names, history)
     out = case_dir / POST_DIR
     out.mkdir(exist_ok=True)
     alphas = []
@@ -109,7 +132,6 @@ def _post(case_dir: Path, resolved: ResolvedScene, report: Callable[[str], None]
             # A resolved slot is exported as its (x, y) plane, averaged across the width.
             export.add(name, {key: plane_average(values, mesh) for key, values in fields.items()})
     profiles = Profiles.from_alpha(names, alphas, mesh)
-    history = read_history(case_dir)
     summary = summarise(resolved, profiles, history, record)
     write_atomically(out / "profiles.csv", lambda p: _write_profiles_csv(p, profiles))
     if profiles.z.size:
@@ -122,7 +144,8 @@ def _post(case_dir: Path, resolved: ResolvedScene, report: Callable[[str], None]
               f" (across the width: h within {summary.width_spread_m * 100:.2g} cm, runout within"
               f" {summary.runout_spread_m * 100:.2g} cm)")
     report(
-        f"post: {'runout radius' if summary.kind == 'axisymmetric' else 'runout'} {summary.runout_m * 100:.1f} cm{spread},"
+        f"post: {'runout radius' if summary.kind == 'axisymmetric' else 'runout'} {summary.runout_m * 100:.1f} cm"
+        f"{summary.far_wall_note}{spread},"
         f" final height {summary.final_height_m * 100:.1f} cm,"
         f" t = {summary.t_final_s:g} s, {'at rest' if summary.at_rest else 'NOT at rest'},"
         f" grain volume error {summary.grain_volume_error:+.2e} -> {out}"

@@ -8,7 +8,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..case import ALPHA_FIELD
+from ..case import ALPHA_FIELD, require_times
 from ..errors import FoampileError
 from ..openfoam import files
 from ..scene import Mesh, ResolvedScene
@@ -52,6 +52,7 @@ def written_times(case_dir: Path) -> list[str]:
 
 
 def require_written_times(case_dir: Path) -> list[str]:
+    require_times(case_dir)  # none at all: the case is to be set up again, as `run` says too
     names = written_times(case_dir)
     if not names:
         raise FoampileError(f"{case_dir} has no written phase field: run `foampile run {case_dir}` first")

@@ -55,6 +55,13 @@ class Summary:
     cpu_time_s: float | None = None  # the solver's own, summed over the run's segments
 
     @property
+    def far_wall_note(self) -> str:
+        """What every line reporting the deposit adds when it lies against the far wall: the runout
+        is then the box's length, not the deposit's (make the domain longer)."""
+        return " (the deposit reaches the far wall: the runout is at least this; make the domain longer)" \
+            if self.far_wall_reached else ""
+
+    @property
     def kind(self) -> str:
         """The scene's geometry.kind (plane for a summary of a case from before the kinds)."""
         return str(self.scene.get("geometry", {}).get("kind", "plane"))

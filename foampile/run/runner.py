@@ -12,7 +12,7 @@ import time
 from pathlib import Path
 from typing import Callable, TextIO
 
-from ..case import ALPHA_FIELD, case_lock, read_case
+from ..case import ALPHA_FIELD, case_lock, read_case, require_times
 from ..errors import FoampileError
 from ..openfoam import files
 from ..openfoam.install import require_openfoam
@@ -120,11 +120,7 @@ def _run(
     case_dir: Path, resolved: ResolvedScene, openfoam_version: str, ranks: int, retry: bool,
     report: Callable[[str], None], progress_stream: TextIO, status_file: Path | None,
 ) -> RunRecord:
-    if not files.written_times(case_dir):  # checked first: a --retry must not lose run.json to it
-        raise FoampileError(
-            f"{case_dir} has no 0/ folder (the initial fields) nor any later time to start from:"
-            " set the case up again with `foampile setup --force`"
-        )
+    require_times(case_dir)  # checked first: a --retry must not lose run.json to it
     if (record := read_run_record(case_dir)) is not None:
         if record.ok:
             report(f"{case_dir}: already run (time to rest {record.time_to_rest_s:g} s); nothing to do")

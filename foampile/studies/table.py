@@ -60,6 +60,6 @@ def format_result(result: CaseResult) -> str:
     rest = f"time to rest {s.time_to_rest_s:.3g} s" if s.time_to_rest_s is not None else "not at rest"
     wall = f", {s.wall_time_s:.1f} s wall" if s.wall_time_s is not None else ""
     return (
-        f"{result.name}: {result.status}, runout {100 * s.runout_m:.1f} cm,"
+        f"{result.name}: {result.status}, runout {100 * s.runout_m:.1f} cm{s.far_wall_note},"
         f" final height {100 * s.final_height_m:.1f} cm, {rest}{wall}"
     )

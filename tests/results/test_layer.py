@@ -12,6 +12,7 @@ import pytest
 from foampile.case import read_case, write_case
 from foampile.openfoam.files import read_scalar, read_vector
 from foampile.run import run_case
+from foampile.results import post_process
 from foampile.scene import load_scene
 
 pytestmark = pytest.mark.openfoam
@@ -26,6 +27,10 @@ def test_layer_stays_put_with_hydrostatic_pressure(tmp_path: Path, library: Path
     write_case(scene, case, library)
     record = run_case(case, report=lambda m: None)
     assert record.status == "at_rest"
+    said: list[str] = []
+    summary = post_process(case, report=said.append)
+    # A deposit against the far wall is said on the line that reports its runout.
+    assert summary.far_wall_reached and "reaches the far wall" in said[-1]
 
     mesh = read_case(case).mesh
     t = f"{record.simulated_time_s:g}"

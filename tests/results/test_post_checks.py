@@ -69,6 +69,7 @@ def test_a_case_never_run_says_so(tmp_path: Path, library: Path, capsys: pytest.
 
 
 @pytest.mark.parametrize("ranks", [1, 2])
+@pytest.mark.filterwarnings("ignore:--np 2 on:foampile.errors.FoampileWarning")  # few cells per rank: meant
 def test_fields_of_a_mesh_of_fewer_than_ten_cells_are_read(tmp_path: Path, library: Path, ranks: int) -> None:
     # OpenFOAM writes lists of ten values or fewer on one line, 9(...) and 9((...) ...), which
     # fluidfoam reads as nothing; in a decomposed case every piece of a small mesh is such a list.
@@ -84,3 +85,29 @@ def test_fields_of_a_mesh_of_fewer_than_ten_cells_are_read(tmp_path: Path, libra
     summary = post_process(case, report=lambda m: None)
     assert summary.cells == 9 and summary.t_final_s == pytest.approx(0.1)
     assert 0 < summary.final_height_m <= 0.15
+
+
+def test_a_run_whose_record_is_deleted_is_refused_against_run_json(case: Path) -> None:
+    shutil.rmtree(case / "postProcessing")
+    before = (case / "post" / "summary.json").read_text()
+    with pytest.raises(FoampileError, match="grainsAtRest is missing, but run.json records a run of"):
+        post_process(case, report=lambda m: None)
+    assert (case / "post" / "summary.json").read_text() == before, "nothing computed is lost"
+
+
+def test_a_removed_last_time_is_said(case: Path) -> None:
+    shutil.rmtree(case / "0.1")
+    with pytest.warns(FoampileWarning, match=r"run.json says the run ended at t = 0.1 s, but the last written time"
+                                             r" is t = 0.05 s"):
+        summary = post_process(case, report=lambda m: None)
+    assert summary.t_final_s == pytest.approx(0.05)
+
+
+def test_post_and_run_give_one_advice_on_a_case_without_times(case: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    for name in [p.name for p in case.iterdir() if p.name[:1].isdigit()]:
+        shutil.rmtree(case / name)
+    said = []
+    for command in ("post", "run"):
+        assert main([command, str(case)]) == 2
+        said.append(capsys.readouterr().err.strip())
+    assert said[0] == said[1] and said[0].endswith("set the case up again with `foampile setup --force`")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import os
 import subprocess
@@ -17,7 +18,7 @@ from foampile.scene import Pile, load_scene
 from foampile.results import Summary
 from foampile.run import Status
 from foampile.studies import ASPECT_RATIO, Axis, CaseResult, build_grid, default_jobs, parse_vary, pile_for_aspect_ratio
-from foampile.studies.table import RESULT_COLUMNS, write_results_csv
+from foampile.studies.table import RESULT_COLUMNS, format_result, write_results_csv
 
 TINY = ["--set", "numerics.cell_size=0.01"]  # Case I at 10 mm cells: 540 cells, about 1 s a run
 
@@ -122,6 +123,19 @@ def test_results_csv_has_every_varied_value_and_the_derived_pile(tmp_path: Path)
     assert list(rows[0]) == ["case", "pile.aspect_ratio", "pile.length", "pile.height", *RESULT_COLUMNS]
     assert rows[0]["runout_m"] == "0.3" and rows[0]["time_to_rest_s"] == "0.4" and rows[0]["pile.height"] == "0.2"
     assert rows[1]["status"] == "invalid" and rows[1]["runout_m"] == "" and rows[1]["reason"] == "too thin"
+
+
+def test_a_deposit_against_the_far_wall_is_said_on_the_sweeps_line() -> None:
+    summary = Summary(
+        runout_m=0.2, final_height_m=0.1, back_wall_height_m=0.1, t_final_s=0.45, at_rest=True, time_to_rest_s=0.4,
+        grain_volume_error=1e-6, runout_threshold_m=0.001, rest_speed_m_per_s=0.05, final_peak_speed_m_per_s=0.01,
+        far_wall_reached=True, cells=540, cell_size_m=(0.01, 0.01), domain_m=(0.2, 0.12), wall_time_s=2.5,
+        time_steps=100, openfoam_version="v1912", status=Status.AT_REST, scene={},
+    )
+    line = format_result(CaseResult("layer", {}, Status.AT_REST, "", summary))
+    assert line.startswith("layer: at_rest, runout 20.0 cm (the deposit reaches the far wall: the runout is at least")
+    assert "reaches the far wall" not in format_result(
+        CaseResult("free", {}, Status.AT_REST, "", dataclasses.replace(summary, far_wall_reached=False)))
 
 
 def test_default_jobs_is_one_per_usable_core() -> None:
