@@ -19,16 +19,13 @@ from ..case import ALPHA_FIELD, attach, case_lock, read_case
 from ..case.experiment import PROFILE_COPY
 from ..openfoam import files
 from ..run import RunRecord, Status, read_run_record
-from ..scene import ResolvedScene
+from ..scene import ALPHA_TOLERANCE, ResolvedScene
 from .deposit import plane_average
 from .figures import plot_final_profile
 from .profiles import Profiles, read_history, require_written_times
 from .summary import POST_DIR, Summary, summarise, write_summary
 from .vtk import VTK_DIR, VtkExport
 
-# MULES keeps the grain fraction within [0, 1] to a few 1e-6 (measured on Case I and II: -8e-8 to
-# 1 + 2.3e-6); a value 1e-3 outside is not a field interFoam wrote.
-ALPHA_TOLERANCE = 1e-3
 ACROSS_CSV = "profiles_across.csv"
 
 

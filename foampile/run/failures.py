@@ -5,8 +5,9 @@ time step (``progress.Progress``), against the thresholds fixed at setup
 (``scene.FailureLimits``, recorded in the case):
 
 - ``diverged``: a NaN or infinity, a Courant number ten times its limit, grains faster than ten
-  times the free-fall speed from the top of the box, or a time step collapsed below 1e-4 of its
-  cap (interFoam shrinks the step without bound as a solution blows up);
+  times the free-fall speed from the top of the box, a time step collapsed below 1e-4 of its
+  cap (interFoam shrinks the step without bound as a solution blows up), or a grain fraction
+  outside [0, 1] (lost boundedness: what post would refuse);
 - ``volume_drift``: the grain volume has left the initial L x H by more than
   ``numerics.volume_tolerance`` (VOF conserves it to round-off when all is well);
 - ``far_wall``: the bulk of the grains (alpha > 0.5) has reached the far wall, so the domain was too
@@ -62,6 +63,13 @@ def check_step(progress: Progress, limits: FailureLimits, initial_volume: float)
             Status.FAR_WALL,
             f"grains reached the far wall (x = {progress.front:.3g} m) at t = {progress.time:g} s:"
             " make the domain longer (domain.length or domain.runout_margin)",
+        )
+    if progress.alpha_min < -limits.alpha_tolerance or progress.alpha_max > 1 + limits.alpha_tolerance:
+        return Failure(
+            Status.DIVERGED,
+            f"the grain fraction spans {progress.alpha_min:.4g} to {progress.alpha_max:.4g} at t = {progress.time:g} s,"
+            f" outside [0, 1] by more than {limits.alpha_tolerance:g}: the run lost boundedness (a Courant number too"
+            " large for its step, or too few pressure correctors: docs/model.md, \"The time step\")",
         )
     return None
 

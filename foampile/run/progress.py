@@ -28,6 +28,8 @@ class Progress:
     front: float = 0.0
     steps: int = 0
     cpu_time: float = 0.0  # [s] the solver's, since it started
+    alpha_min: float = 0.0  # the grain fraction's bounds after the step
+    alpha_max: float = 1.0
     rest_since: float | None = None
 
     def update(self, line: str) -> bool:
@@ -42,6 +44,8 @@ class Progress:
             self.courant = parsed.values[0]
         elif parsed.kind == "delta_t":
             self.delta_t = parsed.values[0]
+        elif parsed.kind == "phase_bounds":
+            self.alpha_min, self.alpha_max = parsed.values
         elif parsed.kind == "execution":
             self.cpu_time = parsed.values[0]
         elif parsed.kind == "rest_since":

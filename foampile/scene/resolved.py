@@ -24,6 +24,10 @@ from .validation import scene_from_dict, scene_to_dict
 # A cell belongs to the bulk of the grains when its grain fraction exceeds this: the rest
 # detector, the front, the free surface and the dead zone all use it.
 BULK_ALPHA = 0.5
+# How far the grain fraction may leave [0, 1]: MULES keeps it within a few 1e-6 (measured on Case I
+# and II: -8e-8 to 1 + 2.3e-6); beyond this the run has lost boundedness, which the run stops on
+# (at the step) and post refuses (in a written field).
+ALPHA_TOLERANCE = 1e-3
 
 # The grains are so viscous that at Courant-limited steps their viscous number nu dt / dx^2 is in
 # the hundreds. Each of interFoam's PISO correctors is then one Jacobi sweep of the viscous
@@ -54,6 +58,8 @@ class FailureLimits:
     min_time_step: float  # [s] diverged: the adaptive step collapsed below this
     volume_tolerance: float  # volume_drift beyond this fraction of the initial volume
     far_wall_front: float | None  # [m] far_wall: the bulk's front reached this x (None: a layer, never)
+    # diverged: the grain fraction left [0, 1] by more than this (a default: cases recorded before it read)
+    alpha_tolerance: float = ALPHA_TOLERANCE
 
 
 @dataclass(frozen=True)

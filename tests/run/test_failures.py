@@ -35,9 +35,11 @@ def provoke(tmp_path: Path, library: Path, *overrides: str) -> RunFailed:
 
 
 def test_volume_drift(tmp_path: Path, library: Path) -> None:
+    # A tolerance of 1e-6, which the default run keeps (its error is some 3e-7), so that the drift shows
+    # before the grain fraction leaves [0, 1] (that comes soon after, and is diverged).
     failed = provoke(tmp_path, library, "numerics.max_courant=2", "numerics.max_alpha_courant=2",
-                     "numerics.pressure_correctors=2")
-    assert failed.record.status == "volume_drift"
+                     "numerics.pressure_correctors=2", "numerics.volume_tolerance=1e-6")
+    assert failed.record.status == "volume_drift", failed.record.reason
     assert failed.record.simulated_time_s < 0.5, "stopped early, not at the cap"
 
 
@@ -80,3 +82,20 @@ def test_creeping_says_why_truly(progress: Progress, says: str) -> None:
     resolved = resolve(load_scene(preset="case-i"))
     failure = creeping(progress, 1.5, resolved.rest_speed, resolved.rest_duration, resolved.rest_check_from)
     assert failure.kind == "creeping" and says in failure.reason
+
+
+def test_a_run_that_loses_boundedness_is_stopped_as_post_would_refuse_it(tmp_path: Path, library: Path) -> None:
+    # Courant numbers of 10 are allowed, and the grain fraction then leaves [0, 1]: the run used to
+    # end "at rest" with exit 0 and post refused the case.
+    failed = provoke(tmp_path, library, "numerics.max_courant=10", "numerics.max_alpha_courant=10")
+    assert failed.record.status == "diverged" and "the grain fraction spans" in failed.record.reason
+
+
+def test_the_grain_fractions_bounds_are_checked_at_every_step() -> None:
+    resolved = resolve(load_scene(preset="case-i"))
+    progress = Progress(time=0.1, courant=0.4, delta_t=1e-3, grain_volume=0.02, peak_speed=0.5, steps=50,
+                        alpha_min=-8e-8, alpha_max=1 + 2.3e-6)
+    assert check_step(progress, resolved.limits, resolved.grain_volume) is None  # as MULES keeps it
+    progress.alpha_min = -0.0029
+    failure = check_step(progress, resolved.limits, resolved.grain_volume)
+    assert failure is not None and failure.kind == "diverged" and "-0.0029 to 1" in failure.reason

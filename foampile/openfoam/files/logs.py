@@ -35,6 +35,8 @@ _LOG_PATTERNS = {
     "delta_t": re.compile(r"^deltaT = " + _NUMBER),
     # After every step: the solver's CPU time and wall-clock time since it started.
     "execution": re.compile(r"^ExecutionTime = ([-+0-9.eE]+) s\s+ClockTime = ([-+0-9.eE]+) s"),
+    # After every step: the phase fraction's volume and bounds (the phase's name is the case's).
+    "phase_bounds": re.compile(r"^Phase-1 volume fraction = \S+\s+Min\(\S+\) = " + _NUMBER + r"\s+Max\(\S+\) = " + _NUMBER),
     "rest_since": re.compile(rf"^{GRAINS_AT_REST} \S+: grains at rest since t = (\S+) s"),
     GRAINS_AT_REST: re.compile(
         rf"^{GRAINS_AT_REST} \S+: " + " ".join(f"{column} (\\S+)" for column, _ in GRAINS_AT_REST_COLUMNS)
@@ -47,7 +49,7 @@ class LogLine:
     """One line of interFoam's output that foampile reads: its kind and its numbers (or the name of
     the dictionary it re-read)."""
 
-    kind: str  # time, courant, delta_t, execution, rest_since, grainsAtRest or re_read
+    kind: str  # time, courant, delta_t, execution, phase_bounds, rest_since, grainsAtRest or re_read
     values: tuple[float, ...] = ()
     name: str = ""
 
