@@ -8,6 +8,7 @@ or a complete new one. ``read_case`` is how every later stage learns what the ca
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import stat
 from pathlib import Path
@@ -22,7 +23,14 @@ from .render import CASE_FILE, render_case
 
 
 def check_target(case_dir: Path, force: bool) -> None:
-    """Refuse a target that is not a new folder, an empty one, or (with ``force``) a foampile case."""
+    """Refuse a target that is not a new folder, an empty one, or (with ``force``) a foampile case,
+    or whose path OpenFOAM's tools would refuse."""
+    where = Path(os.path.abspath(case_dir))
+    if (bad := next((c for c in str(where) if c.isspace() or c in "\"'"), None)) is not None:
+        raise FoampileError(
+            f"{where}: the case's path holds {'a space' if bad == ' ' else repr(bad)}, which OpenFOAM's tools refuse"
+            " in a file name (fileName::stripInvalid): choose a folder whose path has none"
+        )
     if case_dir.is_symlink():
         raise FoampileError(f"{case_dir} is a symbolic link: give the folder itself, or another name")
     if not case_dir.exists():

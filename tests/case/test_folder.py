@@ -86,3 +86,12 @@ def test_the_case_follows_the_users_umask(tmp_path: Path) -> None:
     assert stat.S_IMODE(case.stat().st_mode) == 0o755
     assert stat.S_IMODE((case / "Allrun").stat().st_mode) == 0o755
     assert stat.S_IMODE((case / "system" / "controlDict").stat().st_mode) == 0o644
+
+
+@pytest.mark.parametrize("name", ["my case", "tab\tcase", 'quote"d'])
+def test_a_path_openfoam_refuses_is_refused_at_setup(tmp_path: Path, name: str) -> None:
+    with pytest.raises(FoampileError) as error:
+        write_case(scene(), tmp_path / name / "c", LIBRARY)
+    message = str(error.value)
+    assert "\n" not in message and "which OpenFOAM's tools refuse in a file name" in message
+    assert not (tmp_path / name).exists()
