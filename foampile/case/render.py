@@ -8,6 +8,7 @@ and ``case.json`` records the resolved scene (mesh, every "auto" value, threshol
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import numbers
 from pathlib import Path
@@ -18,7 +19,8 @@ import jinja2
 from .._version import __version__
 from ..openfoam.files import foam_number
 from ..resources import templates_dir
-from ..scene import GRAVITY, ResolvedScene, scene_to_toml
+from ..scene import GRAVITY, ResolvedScene, Scene, scene_to_toml
+from .experiment import PROFILE_COPY
 
 PHASE_NAME = "grains"
 ALPHA_FIELD = f"alpha.{PHASE_NAME}"
@@ -76,6 +78,15 @@ def _case_file_name(template_name: str) -> str:
     return template_name.replace("0/alpha.grains", f"0/{ALPHA_FIELD}")
 
 
+def _as_the_case_keeps_it(scene: Scene) -> Scene:
+    """The scene with its measured profile pointing at the copy the case keeps beside scene.toml (a
+    relative path in a scene file is read against the file's folder), so that the file reproduces
+    the case after the original CSV has moved."""
+    if not scene.experiment.profile:
+        return scene
+    return dataclasses.replace(scene, experiment=dataclasses.replace(scene.experiment, profile=PROFILE_COPY))
+
+
 def render_case(resolved: ResolvedScene, library: Path) -> dict[str, str]:
     """The case's text files, {relative path: content}; pure (no file system writes)."""
     env = _environment()
@@ -89,6 +100,6 @@ def render_case(resolved: ResolvedScene, library: Path) -> dict[str, str]:
         if text.strip():
             files[_case_file_name(name)] = text
     files[CASE_FILE] = json.dumps(resolved.to_json(), indent=2) + "\n"
-    files[SCENE_TOML] = scene_to_toml(resolved.scene)
+    files[SCENE_TOML] = scene_to_toml(_as_the_case_keeps_it(resolved.scene))
     files["case.foam"] = ""
     return files

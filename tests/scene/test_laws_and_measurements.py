@@ -21,6 +21,7 @@ from foampile.scene import (
     read_profile_csv,
     resolve,
     scene_from_dict,
+    scene_to_dict,
     scene_to_toml,
 )
 
@@ -146,6 +147,19 @@ def test_the_experiment_survives_the_case_round_trip(tmp_path: Path) -> None:
 
     files = render_case(resolve(scene), Path("/nonexistent/lib.so"))
     assert scene_from_dict(json.loads(files["case.json"])["scene"]) == scene
+
+
+def test_a_cases_scene_toml_reproduces_it_after_the_csv_has_moved(tmp_path: Path) -> None:
+    csv_path = write(tmp_path / "lab" / "deposit.csv", PROFILE)
+    scene = load_scene(preset="case-i", overrides=[f"experiment.profile={csv_path}"])
+    write_case(scene, tmp_path / "c", LIBRARY)
+    csv_path.rename(tmp_path / "moved.csv")
+    again = load_scene(tmp_path / "c" / "scene.toml")  # reads the copy the case keeps
+    assert again.experiment.profile == str((tmp_path / "c" / "experiment.csv").resolve())
+    write_case(again, tmp_path / "d", LIBRARY)
+    assert (tmp_path / "d" / "experiment.csv").read_bytes() == (tmp_path / "c" / "experiment.csv").read_bytes()
+    rest = {k: v for k, v in scene_to_dict(again).items() if k != "experiment"}
+    assert rest == {k: v for k, v in scene_to_dict(scene).items() if k != "experiment"}
 
 
 def test_the_glass_bead_laws_are_the_notes_values() -> None:
