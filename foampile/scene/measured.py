@@ -75,7 +75,7 @@ def read_profile_csv(path: Path, pile: Pile | None = None) -> MeasuredProfile:
     if missing:
         raise FoampileError(
             f"experiment profile {path}, line {header_line}: the header must name the columns"
-            f" {', '.join(REQUIRED_COLUMNS)} (metres); it has {', '.join(header)}"
+            f" {', '.join(REQUIRED_COLUMNS)} (metres); it has {_quoted(', '.join(header))}"
         )
     ix, ih = header.index("x_m"), header.index("h_m")
     x, h = [], []
@@ -107,6 +107,16 @@ def read_profile_csv(path: Path, pile: Pile | None = None) -> MeasuredProfile:
     if pile is not None:
         check_units(profile, pile)
     return profile
+
+
+# What of a file's own text an error quotes back: enough to recognise the line, not a whole file
+# that was never a profile (/etc/passwd, /proc/self/environ).
+QUOTED_CHARACTERS = 60
+
+
+def _quoted(text: str) -> str:
+    shown = "".join(c if c.isprintable() else "?" for c in text)
+    return shown if len(shown) <= QUOTED_CHARACTERS else shown[: QUOTED_CHARACTERS - 3] + "..."
 
 
 def _read_small_file(path: Path) -> bytes:

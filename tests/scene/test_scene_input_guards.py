@@ -247,3 +247,13 @@ def test_a_scene_that_could_not_mean_at_rest_is_one_line(override: str, start: s
 
 def test_the_defaults_and_the_papers_ramp_pass() -> None:
     load_scene(preset="case-i", overrides=["numerics.gravity_ramp=0.01", "rest.check_from=0.5", "rest.speed=0.1"])
+
+
+def test_a_rejected_profile_is_quoted_back_only_in_part(tmp_path: Path) -> None:
+    path = tmp_path / "environ"
+    path.write_bytes(b"SECRET_TOKEN=abc123\x00HOME=/root\x00" + b"PATH=/usr/bin:" * 40)
+    with pytest.raises(FoampileError) as error:
+        read_profile_csv(path)
+    message = one_line(error)
+    quoted = message.split("; it has ", 1)[1]
+    assert len(quoted) <= 60 and quoted.endswith("...") and "\x00" not in message
