@@ -73,6 +73,13 @@ def _ran_case(case: Path) -> None:
     (case / TIME / "alpha.grains").write_text(text)
     for name in ("U", "p_rgh"):
         shutil.copy(case / "0" / name, case / TIME / name)
+    # The grainsAtRest record of those 10 steps, slowing to rest (the function object's columns).
+    table = case / "postProcessing" / "grainsAtRest" / "0" / "grainsAtRest.dat"
+    table.parent.mkdir(parents=True)
+    volume = pile.length * pile.height
+    table.write_text("# Time\tkineticEnergy\tgrainVolume\tpeakSpeed\tfront\tatRest\n" + "".join(
+        f"{float(TIME) * (k + 1) / 10:g}\t{1e-3 / (k + 1):g}\t{volume:g}\t{0.2 / (k + 1):g}\t{pile.length:g}\t{int(k == 9)}\n"
+        for k in range(10)))
     write_run_record(case, RunRecord(status=Status.AT_REST, simulated_time_s=float(TIME), steps=10,
                                      wall_time_s=1.0, time_to_rest_s=0.4, cells=mesh.cells))
 

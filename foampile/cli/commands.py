@@ -105,12 +105,14 @@ def cmd_keys(args: argparse.Namespace) -> int:
 def cmd_sweep(args: argparse.Namespace) -> int:
     """A grid of cases from a base scene and --vary KEY=V1,V2,...; results in OUT_DIR/sweep.csv."""
     from ..run import Status
-    from ..studies import Base, build_grid, parse_vary, run_sweep, sweep_exit_code
+    from ..studies import Base, build_grid, check_sweep, parse_vary, run_sweep, sweep_exit_code
+    from ..studies.local import jobs_for
 
     base = Base(Path(args.config) if args.config else None, args.preset, tuple(args.set))
     axes = [parse_vary(v) for v in args.vary]
-    if args.dry_run:
-        for point in build_grid(axes, base.load(), args.keep):
+    if args.dry_run:  # refusing what the sweep itself would refuse
+        jobs_for(args.jobs, args.np)
+        for point in build_grid(axes, base.load(), check_sweep(base, axes, args.keep)):
             try:
                 base.load(point.overrides)
                 note = ""

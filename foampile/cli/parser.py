@@ -177,7 +177,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--vary", action="append", required=True, metavar="KEY=V1,V2,...",
                    help="a scene key and its values (repeatable: the grid is every combination);"
                         " pile.aspect_ratio=A1,A2,... sets pile.length and pile.height (see --keep)")
-    p.add_argument("--keep", choices=["area", "length", "height"], default="area",
+    p.add_argument("--keep", choices=["area", "length", "height"], default=None,
                    help="what pile.aspect_ratio keeps of the base pile: its area L*H (default), L or H")
     p.add_argument("--jobs", type=_whole(1), default=None, metavar="N",
                    help="cases run at a time, each serial (default: one per core)")

@@ -17,7 +17,7 @@ from .._version import __version__
 from ..errors import ConfigError
 from .measured import check_experiment
 from .schema import Scene
-from .validation import SAFE_NAME, scene_from_dict, scene_to_dict
+from .validation import SAFE_NAME, scene_from_dict, scene_to_dict, warn_ignored
 
 PRESETS_DIR = Path(__file__).resolve().parent / "presets"
 
@@ -118,6 +118,7 @@ def load_scene(
     data = _absolute_paths(read_toml(source), source.resolve().parent)
     scene = scene_from_dict(_absolute_paths(apply_overrides(data, overrides or []), Path.cwd()))
     check_experiment(scene)
+    warn_ignored(scene)
     return scene
 
 

@@ -10,9 +10,10 @@ import dataclasses
 import difflib
 import math
 import re
+import warnings
 from typing import Any, Literal, Mapping, get_args, get_origin, get_type_hints
 
-from ..errors import ConfigError
+from ..errors import ConfigError, FoampileWarning
 from .derived import first_time_step, rest_check_from, rest_speed, runout_threshold
 from .geometry import box_length, mesh_for, velocity_scale
 from .schema import AUTO, Rheology, Scene
@@ -226,6 +227,20 @@ def _check_geometry(scene: Scene) -> None:
             f"geometry.slot_cells = {geometry.slot_cells} is not allowed: give an even number (half the slot's width"
             " is meshed, with a symmetry plane at its middle)"
         )
+
+
+def warn_ignored(scene: Scene) -> None:
+    """Say so when a scene gives keys its model ignores (accepted, so that one study can run a slot
+    with either model from the same --set): the wall-friction keys of a resolved slot."""
+    geometry = scene.geometry
+    if geometry.kind == "slot" and geometry.slot_model == "resolved":
+        for name in ("wall_friction", "wall_friction_speed"):
+            if _given(geometry, name):
+                warnings.warn(
+                    f"geometry.{name} = {getattr(geometry, name)!r} applies to geometry.slot_model = wall_friction:"
+                    " this resolved slot meshes its side walls and ignores it",
+                    FoampileWarning, stacklevel=3,
+                )
 
 
 def _check_mesh_size(scene: Scene) -> None:

@@ -7,7 +7,7 @@ on this machine (``local``) or as a Slurm array job (``slurm``), and the speed-a
 every layer below it; nothing below imports it.
 """
 
-from .grid import ASPECT_RATIO, Axis, Base, Point, build_grid, parse_vary, pile_for_aspect_ratio
+from .grid import ASPECT_RATIO, Axis, Base, Point, build_grid, check_sweep, parse_vary, pile_for_aspect_ratio
 from .local import default_jobs, run_sweep, sweep_exit_code
 from .plan import SWEEP_FILE, SweepPlan, is_sweep, plan_sweep, read_plan
 from .accuracy import setting_label
@@ -17,7 +17,7 @@ from .worker import CASE_STATUS_FILE, CaseResult
 
 __all__ = [
     "ASPECT_RATIO", "CASE_STATUS_FILE", "RESULTS_FILE", "STUDY_CSV", "STUDY_JSON", "STUDY_PNG", "SWEEP_FILE", "Axis", "Base",
-    "CaseResult", "Point", "Setting", "StudyResult", "SweepPlan", "build_grid", "default_jobs", "format_result", "is_sweep",
+    "CaseResult", "Point", "Setting", "StudyResult", "SweepPlan", "build_grid", "check_sweep", "default_jobs", "format_result", "is_sweep",
     "parse_vary", "pile_for_aspect_ratio", "plan_sweep", "read_plan", "read_study", "run_study", "run_sweep", "setting_label", "settings_grid",
     "sweep_exit_code",
 ]

@@ -118,6 +118,20 @@ def _short_names(keys: Sequence[str]) -> dict[str, str]:
     return {k: (s if last.count(s) == 1 else k) for k, s in zip(keys, last)}
 
 
+def check_sweep(base: Base, axes: Sequence[Axis], keep: Keep | None = None) -> Keep:
+    """Refuse what a sweep would silently ignore: a --set of a key it varies (the --vary would win),
+    and --keep without a pile.aspect_ratio axis; returns what pile.aspect_ratio keeps (the area
+    unless told)."""
+    varied = {a.key for a in axes}
+    for override in base.sets:
+        key = ".".join(parse_override(override)[0])
+        if key in varied:
+            raise ConfigError(f"--set {key} is also varied (--vary {key}): give it in one of the two")
+    if keep is not None and ASPECT_RATIO not in varied:
+        raise ConfigError(f"--keep {keep} applies to a --vary {ASPECT_RATIO} sweep only: remove it")
+    return keep or "area"
+
+
 def build_grid(axes: Sequence[Axis], base: Scene, keep: Keep = "area") -> list[Point]:
     """Every combination of the axes' values, in the order given (the last axis varies fastest)."""
     keys = [a.key for a in axes]

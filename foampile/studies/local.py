@@ -48,12 +48,19 @@ def check_cores(jobs: int, ranks: int) -> None:
         )
 
 
+def jobs_for(jobs: int | None, ranks: int) -> int:
+    """The cases a sweep runs at a time: ``jobs``, or as many as fit the cores; refused if they do not fit."""
+    jobs = jobs or max(1, default_jobs() // ranks)
+    check_cores(jobs, ranks)
+    return jobs
+
+
 def run_sweep(
     base: Base,
     axes: Sequence[Axis],
     out_dir: Path,
     *,
-    keep: Keep = "area",
+    keep: Keep | None = None,
     jobs: int | None = None,
     ranks: int = 1,
     force: bool = False,
@@ -64,8 +71,7 @@ def run_sweep(
 
     Each case runs on ``ranks`` MPI ranks; ``jobs`` defaults to as many cases as fit the cores.
     """
-    jobs = jobs or max(1, default_jobs() // ranks)
-    check_cores(jobs, ranks)
+    jobs = jobs_for(jobs, ranks)
     require_openfoam()
     out_dir = Path(out_dir)
     points, ready, invalid = plan_sweep(base, axes, out_dir, keep=keep, jobs=jobs, ranks=ranks, force=force,

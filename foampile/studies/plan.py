@@ -17,7 +17,7 @@ from ..errors import ConfigError, FoampileError
 from ..openfoam.build import library_path
 from ..run import Status
 from ..scene import Scene
-from .grid import Axis, Base, Keep, Point, build_grid
+from .grid import Axis, Base, Keep, Point, build_grid, check_sweep
 from .worker import CASE_STATUS_FILE, CaseResult
 
 SWEEP_FILE = "sweep.json"
@@ -134,13 +134,15 @@ def plan_sweep(
     axes: Sequence[Axis],
     out_dir: Path,
     *,
-    keep: Keep = "area",
+    keep: Keep | None = None,
     jobs: int = 1,
     ranks: int = 1,
     force: bool = False,
     report: Callable[[str], None] = print,
 ) -> tuple[list[Point], list[tuple[Point, Path]], list[CaseResult]]:
-    """Render every case of the grid and write sweep.json; returns (points, ready cases, invalid)."""
+    """Render every case of the grid and write sweep.json; returns (points, ready cases, invalid).
+    ``keep`` (what pile.aspect_ratio keeps of the base pile) is the area unless given."""
+    keep = check_sweep(base, axes, keep)
     out_dir = Path(out_dir)
     points = build_grid(axes, base.load(), keep)
     out_dir.mkdir(parents=True, exist_ok=True)

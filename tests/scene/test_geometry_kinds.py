@@ -127,8 +127,10 @@ def test_a_wall_friction_slot_is_the_plane_mesh_with_the_side_walls_friction() -
     assert paper.wall_friction.mu_w == pytest.approx(math.sin(math.radians(34.0)))
 
 
+@pytest.mark.filterwarnings("ignore:geometry.wall_friction = 0.3 applies to")  # said for the resolved one
 def test_a_slot_study_may_set_both_models_keys() -> None:
-    # One study runs the same slot with either model: each model's own keys are accepted for both.
+    # One study runs the same slot with either model: each model's own keys are accepted for both
+    # (the resolved slot says it ignores wall_friction: tests/studies/test_sweep_input_guards.py).
     for model in ("resolved", "wall_friction"):
         scene = load_scene(preset="mui-slot", overrides=[f"geometry.slot_model={model}", "geometry.slot_cells=8",
                                                          "geometry.wall_friction=0.3"])

@@ -59,3 +59,42 @@ def test_a_sweep_json_that_is_not_text_is_one_line(tmp_path: Path) -> None:
     (tmp_path / "sweep.json").write_bytes(b"\xff\xfe\x00{")
     with pytest.raises(FoampileError, match="sweep.json is damaged or not a sweep's record"):
         read_plan(tmp_path)
+
+
+# ---------------------------------------------------------------------------------------------
+# What a sweep used to ignore silently, and what its dry run let pass (issue 19, item 16)
+
+
+def _sweep(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str]:
+    from foampile.cli import main
+
+    code = main(["sweep", "--preset", "case-i", *args])
+    return code, capsys.readouterr().err.strip()
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--jobs", "100"], "--jobs 100 x --np 1 = 100 cores, more than the"),
+    (["--jobs", "2", "--np", "2"], "--jobs 2 x --np 2 = 4 cores, more than the"),
+    (["--set", "grains.friction_angle=34"], "--set grains.friction_angle is also varied (--vary grains.friction_angle)"),
+    (["--keep", "height"], "--keep height applies to a --vary pile.aspect_ratio sweep only"),
+])
+def test_the_dry_run_refuses_what_the_sweep_refuses(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                                    args: list[str], says: str) -> None:
+    from foampile.run.parallel import usable_cores
+
+    if "--jobs" in args and usable_cores() >= 4:
+        pytest.skip("a machine of 4 cores or more runs these")
+    for dry in (["--dry-run"], []):
+        code, err = _sweep(capsys, "--vary", "grains.friction_angle=30,38", *args, *dry, str(tmp_path / "s"))
+        assert code == 2 and says in err and len(err.splitlines()) == 1, err
+    assert not (tmp_path / "s").exists()
+
+
+def test_wall_friction_given_to_a_resolved_slot_is_said(recwarn: pytest.WarningsRecorder) -> None:
+    from foampile.errors import FoampileWarning
+    from foampile.scene import load_scene
+
+    load_scene(preset="mui-slot", overrides=["geometry.slot_model=resolved", "geometry.wall_friction=0.3"])
+    said = [str(w.message) for w in recwarn if issubclass(w.category, FoampileWarning)]
+    assert said == ["geometry.wall_friction = 0.3 applies to geometry.slot_model = wall_friction: this resolved"
+                    " slot meshes its side walls and ignores it"]
