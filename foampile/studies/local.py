@@ -28,7 +28,7 @@ from ..run.parallel import usable_cores
 from .grid import Axis, Base, Keep, Point
 from .plan import plan_sweep
 from .table import RESULTS_FILE, format_result, write_results_csv
-from .worker import CASE_PROGRESS, CaseResult, read_result, worker_main
+from .worker import CASE_PROGRESS, CaseResult, already_done, read_result, worker_main
 
 
 def default_jobs() -> int:
@@ -77,17 +77,25 @@ def run_sweep(
     points, ready, invalid = plan_sweep(base, axes, out_dir, keep=keep, jobs=jobs, ranks=ranks, force=force,
                                         report=report)
 
+    # Every case has a row from the start: one not run yet (or never, if the sweep is stopped) says so.
     results: dict[str, CaseResult] = {r.name: r for r in invalid}
+    for point, _ in ready:
+        results[point.name] = CaseResult(point.name, point.values, Status.NOT_RUN, "not run yet: rerun the sweep")
     order = [p.name for p in points]
 
     def save() -> None:
-        write_results_csv(out_dir / RESULTS_FILE, axes, [results[n] for n in order if n in results])
+        write_results_csv(out_dir / RESULTS_FILE, axes, [results[n] for n in order])
 
+    done = [(point, case_dir) for point, case_dir in ready if already_done(case_dir, retry)]
+    for point, case_dir in done:
+        results[point.name] = read_result(point, case_dir)
+        report(f"{format_result(results[point.name])} (already done)")
+    to_run = [item for item in ready if item not in done]
     save()
-    report(f"{len(ready)} case(s) to run in {out_dir}, {min(jobs, max(1, len(ready)))} at a time"
+    report(f"{len(to_run)} case(s) to run in {out_dir}, {min(jobs, max(1, len(to_run)))} at a time"
            + (f" on {ranks} ranks each" if ranks > 1 else "")
-           + (f"; {len(invalid)} invalid" if invalid else ""))
-    _run_concurrently(ready, jobs, retry, ranks, results, save, report)
+           + (f"; {len(done)} already done" if done else "") + (f"; {len(invalid)} invalid" if invalid else ""))
+    _run_concurrently(to_run, jobs, retry, ranks, results, save, report, counted=len(points) - len(to_run))
     return [results[n] for n in order]
 
 
@@ -103,16 +111,18 @@ def _run_concurrently(
     results: dict[str, CaseResult],
     save: Callable[[], None],
     report: Callable[[str], None],
+    counted: int = 0,
 ) -> None:
     """A worker process per case, at most ``jobs`` alive at once; results are read as each ends.
 
     Processes, not threads: each case's post-processing draws with matplotlib, which is not thread
-    safe, and a Ctrl-C reaches every worker, whose runner then stops its interFoam.
+    safe, and a Ctrl-C reaches every worker, whose runner then stops its interFoam. ``counted``
+    cases of the sweep are done already (invalid, or finished before): the (n/m) count includes them.
     """
     context = multiprocessing.get_context("fork")  # `python -m foampile` cannot be re-imported by spawn
     pending = list(ready)
     running: dict[str, tuple[Point, Path, Any, float]] = {}
-    done = 0
+    done, total = counted, counted + len(ready)
     walls: list[float] = []
     last_status = time.monotonic()
 
@@ -135,10 +145,10 @@ def _run_concurrently(
                 results[name] = read_result(point, case_dir)
                 walls.append(time.monotonic() - started)
                 save()
-                report(f"({done}/{len(ready)}) {format_result(results[name])}")
+                report(f"({done}/{total}) {format_result(results[name])}")
             if running and time.monotonic() - last_status >= STATUS_INTERVAL_S:
                 last_status = time.monotonic()
-                report(sweep_status(running, len(pending), done, len(ready), walls, jobs))
+                report(sweep_status(running, len(pending), done, total, walls, jobs))
     except KeyboardInterrupt:
         for point, case_dir, process, _ in running.values():
             if process.is_alive():

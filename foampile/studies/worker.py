@@ -20,7 +20,7 @@ from ..atomic import write_json
 from ..errors import FoampileError
 from ..results import Summary, post_process, read_summary
 from ..results.summary import summary_path
-from ..run import RunFailed, Status, run_case
+from ..run import RunFailed, Status, read_run_record, run_case
 from .grid import Point
 
 CASE_STATUS_FILE = "sweep-status.json"  # written by the worker into its case folder
@@ -73,6 +73,22 @@ def run_one_case(case_dir: Path, retry: bool = False, ranks: int = 1) -> dict[st
     status.update(started_at=started_at, ended_at=time.time())
     write_json(case_dir / CASE_STATUS_FILE, status)
     return status
+
+
+def already_done(case_dir: Path, retry: bool) -> bool:
+    """Whether a worker would only say again what the case's run and post said: its run ended (at
+    rest, or failed and not to be retried) and its summary is there if it has a deposit. Its status
+    is then recorded as a worker records it, and nothing is run or post-processed again."""
+    try:
+        record = read_run_record(case_dir)
+    except FoampileError:  # damaged: the worker says so
+        return False
+    if record is None or (retry and not record.ok):
+        return False
+    if record.status.has_deposit and read_summary(case_dir) is None:
+        return False
+    write_json(case_dir / CASE_STATUS_FILE, {"status": record.status, "reason": record.reason or ""})
+    return True
 
 
 def read_case_status(path: Path) -> tuple[Status, str]:

@@ -194,7 +194,8 @@ def test_two_jobs_run_at_once_and_a_rerun_reuses_the_cases(tmp_path: Path, libra
     again = foampile(*args)
     assert again.returncode == 0, again.stdout + again.stderr
     assert read_csv(out / "sweep.csv") == before
-    assert "already run" in (out / "friction_angle=30" / "log.foampile").read_text()
+    # Nothing run or post-processed again: the finished cases are reported as they are.
+    assert "sweep: started" not in again.stdout and again.stdout.count("(already done)") == 2
     changed = foampile(*args[:-1], "--set", "grains.density=2500", str(out))
     assert changed.returncode == 2 and "holds a different scene" in changed.stderr
 
@@ -221,7 +222,7 @@ def test_a_killed_sweep_stops_its_solvers_and_a_rerun_continues_them(tmp_path: P
     out = tmp_path / "s"
     # rest.check_from = 0.99 s, less than rest.duration before the 1 s cap: the runs go on to it (about 2 s each at 10 mm cells).
     args = [sys.executable, "-m", "foampile", "sweep", "--preset", "case-i", *TINY, "--set", "rest.check_from=0.99",
-            "--set", "numerics.end_time=1", "--vary", "grains.friction_angle=30,38.75", str(out)]
+            "--set", "numerics.end_time=1", "--vary", "grains.friction_angle=30,38.75,45,95", "--jobs", "2", str(out)]
     sweep = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     deadline = time.monotonic() + 60
     while not list(out.glob("*/0.1")) and time.monotonic() < deadline:  # both solvers are under way
@@ -232,17 +233,26 @@ def test_a_killed_sweep_stops_its_solvers_and_a_rerun_continues_them(tmp_path: P
     assert sweep.returncode == 130, output
     assert solvers_running_in(out) == [], "an interFoam outlived the sweep"
     rows = read_csv(out / "sweep.csv")
-    assert [r["status"] for r in rows] == ["interrupted", "interrupted"]
+    # Every case has its row: the one not started yet says so, the invalid one (95 deg) why.
+    assert [r["status"] for r in rows] == ["interrupted", "interrupted", "not run", "invalid"]
     assert not any((out / r["case"] / "run.json").exists() for r in rows)  # nothing marked done
     again = subprocess.run(args, capture_output=True, text=True, timeout=300)
     assert again.returncode == 1  # the 1 s cap comes before rest: creeping, as meant
+    assert "(4/4)" in again.stdout and "(1/" not in again.stdout, "the invalid case is counted among the done"
     statuses = {r["case"]: r["status"] for r in read_csv(out / "sweep.csv")}
     crashed = {c: json.loads((out / c / "run.json").read_text()).get("log_tail", "")[-400:]
-               for c, status in statuses.items() if status != "creeping"}
+               for c, status in statuses.items() if status not in ("creeping", "invalid")}
     # A solver killed while writing can leave a time folder without all its fields; continuing
     # from it must not crash.
     assert not crashed, f"the continued run failed: {crashed}"
     assert "interFoam: continuing from t = " in (out / "friction_angle=30" / "log.foampile").read_text()
+    # The same command once more starts nothing and post-processes nothing: it reports what was done.
+    summaries = {c: (out / c / "post" / "summary.json").stat().st_mtime_ns for c, s in statuses.items() if s != "invalid"}
+    third = subprocess.run(args, capture_output=True, text=True, timeout=120)
+    assert third.returncode == 1 and third.stdout.count("(already done)") == 3, third.stdout
+    assert "sweep: started" not in third.stdout, third.stdout
+    assert {c: (out / c / "post" / "summary.json").stat().st_mtime_ns for c in summaries} == summaries
+    assert {r["case"]: r["status"] for r in read_csv(out / "sweep.csv")} == statuses
 
 
 def test_the_sweep_says_how_each_running_case_is_doing(tmp_path: Path) -> None:
