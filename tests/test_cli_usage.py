@@ -208,3 +208,42 @@ def test_a_profile_in_the_wrong_unit_is_a_warning_line_at_setup(tmp_path: Path, 
         f"foampile: warning: experiment profile {profile}: h_m reaches 5, 50 times the pile's height (0.1 m):"
         " are they in cm? h_m is in metres"
     ]
+
+
+# ---------------------------------------------------------------------------------------------
+# Wording (issue 19, item 18)
+
+
+@pytest.mark.parametrize("argv, line", [
+    (["setup", "--bogus-flag"], "unrecognized arguments: --bogus-flag (see `foampile setup --help`)"),
+    (["study", "--preset", "case-i", "--cell-sizes", "-0.01,0.01", "out"],
+     "argument --cell-sizes: '-0.01,0.01' is not allowed: give numbers > 0, e.g. 0.005,0.004"
+     " (see `foampile study --help`)"),
+    (["study", "--preset", "case-i", "--cell-sizes", "0.01", "--max-courant", "0", "out"],
+     "argument --max-courant: '0' is not allowed: give numbers > 0, e.g. 0.25,0.5"
+     " (see `foampile study --help`)"),
+    (["report", "/nope", "-o", "/tmp/never-written-report"],
+     "/nope does not exist: give a case folder or a sweep folder"),
+])
+def test_what_a_mistake_is_called(capsys: pytest.CaptureFixture[str], argv: list[str], line: str) -> None:
+    code, _, err = run(capsys, *argv)
+    assert code == 2 and one_error_line(err) == line
+
+
+def test_the_name_rule_says_which_letters(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    code, _, err = run(capsys, "setup", "--preset", "case-i", "--set", "name=grün", str(tmp_path / "c"))
+    assert code == 2 and "1-64 ASCII letters (a-z, A-Z), digits" in one_error_line(err)
+
+
+def test_report_on_a_case_being_run_says_running(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    from foampile.case import case_lock, write_case
+    from foampile.scene import load_scene
+
+    case = tmp_path / "c"
+    write_case(load_scene(preset="case-i"), case, Path("/nonexistent/lib.so"))
+    with case_lock(case, "run"):
+        code, _, err = run(capsys, "report", str(case), "-o", str(tmp_path / "r"))
+    assert code == 2
+    assert one_error_line(err) == "no run to report has results: c: running"
+    code, _, err = run(capsys, "report", str(case), "-o", str(tmp_path / "r"))
+    assert one_error_line(err) == "no run to report has results: c: not run"

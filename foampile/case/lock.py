@@ -38,6 +38,24 @@ def _holder(fd: int) -> str:
     return f"`foampile {data.get('action', '?')}` (pid {data.get('pid', '?')} on {data.get('host', '?')}, since {since})"
 
 
+def case_holder(case_dir: Path) -> str | None:
+    """Who works in the case now (as a refusal names it), or None if no foampile process does."""
+    path = Path(case_dir) / LOCK_FILE
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return None  # never locked, or not readable: nobody to name
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return _holder(fd)
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        return None
+    finally:
+        os.close(fd)
+
+
 @contextmanager
 def case_lock(case_dir: Path, action: str) -> Iterator[None]:
     """Hold the case's lock for ``action`` (a word such as "run"); refuse if another process holds it."""

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Sequence
 
 from ..errors import FoampileError, FoampileWarning
-from .parser import EXAMPLES, EXIT_ERROR, NEEDS_ARGUMENTS, _Parser, build_parser
+from .parser import EXAMPLES, EXIT_ERROR, NEEDS_ARGUMENTS, _Parser, attach_number_lists, build_parser, unknown_option
 
 EXIT_INTERRUPTED = 130
 
@@ -58,10 +58,12 @@ def _usage(parser: _Parser, command: str) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     signal.signal(signal.SIGTERM, _interrupt)
     parser = build_parser()
-    argv = list(sys.argv[1:] if argv is None else argv)
+    argv = attach_number_lists(list(sys.argv[1:] if argv is None else argv))
     if len(argv) == 1 and argv[0] in NEEDS_ARGUMENTS:
         return _usage(parser, argv[0])
     try:
+        if (unknown := unknown_option(parser, argv)) is not None:
+            parser.commands[argv[0]].error(f"unrecognized arguments: {unknown}")
         args = parser.parse_args(argv)
         if getattr(args, "scene_source", False) and (args.config is None) == (args.preset is None):
             parser.commands[args.command].error("give a scene file or --preset NAME, one of the two")

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 from pathlib import Path
 from typing import Callable, NoReturn
 
@@ -52,14 +53,52 @@ _positive = _number("> 0", lambda v: v > 0)
 _fraction = _number("> 0 and <= 1", lambda v: 0 < v <= 1)
 
 
-def _numbers(text: str) -> list[float]:
-    try:
-        values = [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a comma-separated list of numbers") from None
-    if not values or not all(math.isfinite(v) and v > 0 for v in values):
-        raise argparse.ArgumentTypeError(f"{text!r} is not allowed: give numbers > 0, e.g. 0.005,0.004")
-    return values
+def _numbers(example: str) -> Callable[[str], list[float]]:
+    """A comma-separated list of numbers > 0; ``example`` is what the error shows for this option."""
+    def parse(text: str) -> list[float]:
+        try:
+            values = [float(v) for v in text.split(",") if v.strip()]
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a comma-separated list of numbers") from None
+        if not values or not all(math.isfinite(v) and v > 0 for v in values):
+            raise argparse.ArgumentTypeError(f"{text!r} is not allowed: give numbers > 0, e.g. {example}")
+        return values
+
+    return parse
+
+
+# Options whose value is a list of numbers: argparse takes a value such as -0.01,0.01 for an option
+# of its own ("expected one argument"), so such a value is attached to its option first.
+NUMBER_LISTS = ("--cell-sizes", "--max-courant")
+_NEGATIVE_LIST = re.compile(r"^-[0-9.]")
+
+
+def attach_number_lists(argv: list[str]) -> list[str]:
+    """``--cell-sizes -0.01,0.01`` as ``--cell-sizes=-0.01,0.01``, so that its value is checked as one."""
+    out: list[str] = []
+    for token in argv:
+        if out and out[-1] in NUMBER_LISTS and _NEGATIVE_LIST.match(token):
+            out[-1] = f"{out[-1]}={token}"
+        else:
+            out.append(token)
+    return out
+
+
+def unknown_option(parser: argparse.ArgumentParser, argv: list[str]) -> str | None:
+    """The first ``--option`` the command does not know: argparse would first complain of a missing
+    positional (``setup --bogus-flag`` said the case folder was missing)."""
+    commands = getattr(parser, "commands", {})
+    if not argv or argv[0] not in commands:
+        return None
+    known = [name for action in commands[argv[0]]._actions for name in action.option_strings]
+    for token in argv[1:]:
+        if token == "--":
+            break
+        name = token.split("=", 1)[0]
+        # argparse also takes a unique abbreviation of a long option.
+        if token.startswith("--") and not any(option.startswith(name) for option in known):
+            return token
+    return None
 
 
 def _add_experiment_arguments(parser: argparse.ArgumentParser, what: str) -> None:
@@ -162,8 +201,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = add("study", c.cmd_study, "speed against accuracy: run a scene at several cell sizes and Courant numbers")
     _add_scene_arguments(p)
-    p.add_argument("--cell-sizes", type=_numbers, required=True, metavar="DX,DX,...", help="cell sizes [m]")
-    p.add_argument("--max-courant", type=_numbers, default=None, metavar="CO,CO,...",
+    p.add_argument("--cell-sizes", type=_numbers("0.005,0.004"), required=True, metavar="DX,DX,...", help="cell sizes [m]")
+    p.add_argument("--max-courant", type=_numbers("0.25,0.5"), default=None, metavar="CO,CO,...",
                    help="maximum Courant numbers (default: the scene's numerics.max_courant)")
     p.add_argument("--tolerance", type=_fraction, default=0.03,
                    help="accepted relative error, > 0 and <= 1 (default 0.03)")

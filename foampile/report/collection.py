@@ -14,7 +14,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from ..case import is_case, read_case
+from ..case import case_holder, is_case, read_case
 from ..errors import FoampileError
 from ..results import POST_DIR, Measurement, Summary, measurement_for, measurement_from_csv, read_summary
 from ..run import Status, read_run_record
@@ -81,12 +81,16 @@ def _status_of_case(case_dir: Path) -> tuple[Status, str]:
     if status_file.is_file():
         return read_case_status(status_file)
     record = read_run_record(case_dir)
+    if record is None and (holder := case_holder(case_dir)) is not None:
+        return Status.RUNNING, f"in use by {holder}: report it when it is done"
     if record is None:
         return Status.NOT_RUN, f"run `foampile run {case_dir}`"
     return record.status, record.reason or ""
 
 
 def _load_case(case_dir: Path, name: str) -> Run:
+    if not case_dir.exists():
+        raise FoampileError(f"{case_dir} does not exist: give a case folder or a sweep folder")
     if not is_case(case_dir):
         raise FoampileError(f"{case_dir} is neither a foampile case nor a sweep (no case.json, no sweep.json)")
     status, reason = _status_of_case(case_dir)

@@ -22,6 +22,7 @@ class Status(StrEnum):
     ERROR = "error"  # an unexpected error: a bug; its traceback is in the case's sweep-status.json
     INTERRUPTED = "interrupted"
     PENDING = "pending"  # a Slurm array task that has not finished
+    RUNNING = "running"  # a foampile process works in the case now (it holds the case's lock)
     NOT_RUN = "not run"
 
     @property

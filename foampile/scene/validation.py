@@ -15,7 +15,7 @@ from typing import Any, Literal, Mapping, get_args, get_origin, get_type_hints
 
 from ..errors import ConfigError, FoampileWarning
 from .derived import first_time_step, rest_check_from, rest_speed, runout_threshold
-from .geometry import box_length, mesh_for, velocity_scale
+from .geometry import mesh_for, velocity_scale
 from .schema import AUTO, Rheology, Scene
 
 # Names that end up inside OpenFOAM dictionaries or file names: nothing that could open a new
@@ -119,7 +119,8 @@ def _check_scene(scene: Scene) -> None:
     # fullmatch: re's $ also matches before a final newline, which would reach every dictionary header.
     if not SAFE_NAME.fullmatch(scene.name):
         raise ConfigError(
-            f"name = {scene.name!r} is not allowed: 1-64 letters, digits, '_', '.' or '-', starting with a letter"
+            f"name = {scene.name!r} is not allowed: 1-64 ASCII letters (a-z, A-Z), digits, '_', '.' or '-',"
+            " starting with a letter (it names OpenFOAM files)"
         )
     pile, domain = scene.pile, scene.domain
     # A pile as long as the channel is a layer: allowed, it is the simplest scene at rest.
@@ -216,7 +217,8 @@ def _check_geometry(scene: Scene) -> None:
         )
     if kind != "slot":
         return
-    width, length = geometry.slot_width, box_length(scene)
+    # The box as meshed (snapped to whole cells), the length setup prints.
+    width, length = geometry.slot_width, mesh_for(scene).length
     if not 0 < width < length:
         raise ConfigError(
             f"geometry.slot_width = {width:g} m is out of range for a slot: allowed > 0 and < the domain's length"

@@ -35,7 +35,7 @@ def test_plane_is_the_default_and_needs_no_geometry_key() -> None:
         (["geometry.wall_friction=0.3"], "geometry.wall_friction applies to geometry.kind = slot only"),
         (["walls.side=no_slip"], "walls.side applies to geometry.kind = slot only"),
         ([*AXI, "walls.back=no_slip"], "an axisymmetric scene has no back wall (x = 0 is its axis)"),
-        (["geometry.kind=slot"], "geometry.slot_width = 0 m is out of range for a slot: allowed > 0 and < the domain's length (0.448 m)"),
+        (["geometry.kind=slot"], "geometry.slot_width = 0 m is out of range for a slot: allowed > 0 and < the domain's length (0.45 m)"),
         (["geometry.kind=slot", "geometry.slot_width=0.5"], "geometry.slot_width = 0.5 m is out of range for a slot"),
         (["geometry.kind=slot", "geometry.slot_width=-0.01"], "geometry.slot_width = -0.01 m is out of range: allowed >= 0 m"),
         ([*SLOT, "geometry.slot_cells=3"], "geometry.slot_cells = 3 is not allowed: give an even number"),
