@@ -91,9 +91,12 @@ def _read_field(case: Path, time_name: str, name: str, width: int) -> np.ndarray
         return _inline(Path(case) / time_name / name, width)  # type: ignore[return-value]
     parts = [(_cell_addressing(p), v if (v := _inline(p / time_name / name, width)) is not None else fluidfoam(p))
              for p in pieces]
-    whole = np.zeros((sum(len(a) for a, _ in parts), 3)[: 2 if width == 3 else 1])
+    def shape(cells: int) -> tuple[int, ...]:
+        return (cells, 3) if width == 3 else (cells,)
+
+    whole = np.zeros(shape(sum(len(a) for a, _ in parts)))
     for addressing, values in parts:
-        whole[addressing] = np.broadcast_to(values, (len(addressing), 3)[: 2 if width == 3 else 1])
+        whole[addressing] = np.broadcast_to(values, shape(len(addressing)))  # a uniform piece: one value
     return whole
 
 
