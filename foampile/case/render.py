@@ -58,7 +58,10 @@ def render_context(resolved: ResolvedScene, library: Path) -> dict[str, Any]:
         "numerics": scene.numerics,
         "mesh": resolved.mesh,
         "resolved": resolved,
-        "library": str(library),
+        # By name: the solver and dlopen find them on PATH and LD_LIBRARY_PATH (openfoam.tools).
+        "library": library.name,
+        "native_key": library.parent.name,
+        "granular": scene.numerics.solver == "granularInterFoam",
         "phase_name": PHASE_NAME,
         "alpha_field": ALPHA_FIELD,
         "gravity": GRAVITY,

@@ -43,7 +43,7 @@ def cmd_setup(args: argparse.Namespace) -> int:
     check_target(case_dir, args.force)  # before building the library, which can take a while
     library = library_path(build=True, report=say)
     resolved = write_case(scene, case_dir, library, force=args.force)
-    say(f"{case_dir}: interFoam case for '{scene.name}', {resolved.mesh.describe(scene.geometry.kind)}")
+    say(f"{case_dir}: {scene.numerics.solver} case for '{scene.name}', {resolved.mesh.describe(scene.geometry.kind)}")
     say(f"next: foampile run {case_dir}   (or {case_dir}/Allrun with plain OpenFOAM)")
     return 0
 
@@ -83,12 +83,13 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
 
 def cmd_study(args: argparse.Namespace) -> int:
+    from ..scene import resolve
     from ..studies import Base, parse_vary, run_study, settings_grid
 
     base = Base(Path(args.config) if args.config else None, args.preset, tuple(args.set))
     variants = [parse_vary(v) for v in args.vary]
     # Without --max-courant a study keeps the scene's own Courant number, so its cases are the scene's.
-    courants = args.max_courant or [base.load().numerics.max_courant]
+    courants = args.max_courant or [resolve(base.load()).max_courant]
     run_study(base, settings_grid(args.cell_sizes, courants, variants), Path(args.out_dir),
               tolerance=args.tolerance, report=say)
     return 0

@@ -43,8 +43,10 @@ Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
 """
 APT_SOURCES = Path("/etc/apt")
 
-# The parts of the source tree a viscosity model and a function object compile against, and
-# wmake's scripts (kept so that wmakeLnInclude or wmake itself can be used on the tree by hand).
+# The parts of the source tree foampile's library (a viscosity model, function objects) and its
+# solver (granularInterFoam: interFoam's own sources, its VoF files and the turbulence models'
+# headers) compile against, and wmake's scripts (kept so that wmakeLnInclude or wmake itself can
+# be used on the tree by hand).
 HEADER_PARTS: tuple[str, ...] = (
     "src/OpenFOAM",
     "src/OSspecific/POSIX",
@@ -52,10 +54,14 @@ HEADER_PARTS: tuple[str, ...] = (
     "src/meshTools",
     "src/transportModels",
     "src/functionObjects",
+    "src/TurbulenceModels",
+    "applications/solvers/multiphase/VoF",
+    "applications/solvers/multiphase/interFoam",
     "wmake",
 )
 HEADERS_STAMP = ".foampile-complete"
-"""Written last into the headers cache: a tree without it is an interrupted extraction."""
+"""Written last into the headers cache, listing the parts extracted: a tree without it is an
+interrupted extraction, and one whose list lacks a part is from an older foampile."""
 
 TOOLS: tuple[str, ...] = ("interFoam", "blockMesh", "setFields")
 PYTHON_DEPS: dict[str, str] = {
@@ -249,7 +255,7 @@ def extract_headers(tarball: Path, dest: Path) -> Path:
         for make_dir in sorted((tmp / "src").rglob("Make")):
             if (make_dir / "files").is_file():
                 build.make_lninclude(make_dir.parent)
-        (tmp / HEADERS_STAMP).write_text(f"{tarball.name}\n")
+        (tmp / HEADERS_STAMP).write_text("\n".join((tarball.name, *HEADER_PARTS)) + "\n")
         os.chmod(tmp, 0o755)  # mkdtemp made it private; the cache is an ordinary folder
         if dest.exists():
             shutil.rmtree(dest)  # an extraction from before the stamp was written
@@ -292,8 +298,13 @@ def _remove_stale_tmp(parent: Path) -> None:
 
 
 def headers_complete(headers: Path) -> bool:
-    """Whether ``headers`` is a finished headers cache (its stamp exists)."""
-    return (headers / HEADERS_STAMP).is_file()
+    """Whether ``headers`` is a finished headers cache with every part this foampile compiles
+    against (its stamp lists them)."""
+    try:
+        listed = set((headers / HEADERS_STAMP).read_text().splitlines())
+    except OSError:
+        return False
+    return listed.issuperset(HEADER_PARTS)
 
 
 def ensure_headers(report: Report = print) -> Path:
@@ -332,21 +343,24 @@ def ensure_compiler(report: Report = print) -> None:
     _apt(["apt-get", "install", "-y", "--no-install-recommends", "g++"])
 
 
-def ensure_library(report: Report = print) -> Path:
-    """The viscosity library for the current sources, compiled if not cached yet."""
-    expected = build.expected_library_path()
-    if expected.is_file():
-        _say(report, f"viscosity library: present ({expected})")
-        return expected
-    ensure_compiler(report)
-    return build.library_path(build=True, report=report)
+def ensure_native(report: Report = print) -> Path:
+    """The viscosity library and the solver for the current sources, compiled if not cached yet;
+    returns their folder."""
+    try:
+        folder = build.native_path(build=False)
+        _say(report, f"viscosity library and granularInterFoam: present ({folder})")
+        return folder
+    except FoampileError:
+        ensure_compiler(report)
+        return build.native_path(build=True, report=report)
 
 
 def bootstrap(report: Report = print) -> Path:
-    """Make this machine ready: OpenFOAM, headers, library. Returns the library's path."""
+    """Make this machine ready: OpenFOAM, headers, library and solver. Returns the library's path."""
     ensure_openfoam(report)
     ensure_headers(report)
-    return ensure_library(report)
+    ensure_native(report)
+    return build.expected_library_path()
 
 
 # --------------------------------------------------------------------------------------------
@@ -393,14 +407,17 @@ def _check_headers() -> Check:
     return Check("OpenFOAM headers", False, f"{headers}: not extracted", BOOTSTRAP_FIX)
 
 
-def _check_library() -> Check:
+def _check_native() -> list[Check]:
     try:
-        expected = build.expected_library_path()
+        built = [(t.make.target, build.native_dir() / t.make.file_name) for t in build.targets()]
     except (FileNotFoundError, FoampileError) as error:
-        return Check("viscosity library", False, f"C++ sources unusable: {error}", "reinstall foampile")
-    if expected.is_file():
-        return Check("viscosity library", True, str(expected))
-    return Check("viscosity library", False, f"not built for the current sources ({expected})", BOOTSTRAP_FIX)
+        return [Check("viscosity library", False, f"C++ sources unusable: {error}", "reinstall foampile")]
+    checks = []
+    for name, path in built:
+        label = "viscosity library" if name.startswith("lib") else f"solver {name}"
+        checks.append(Check(label, True, str(path)) if path.is_file() else
+                      Check(label, False, f"not built for the current sources ({path})", BOOTSTRAP_FIX))
+    return checks
 
 
 def _check_compiler() -> Check:
@@ -423,7 +440,7 @@ def _check_python(module: str, dist: str) -> Check:
 
 def doctor() -> list[Check]:
     """Every check ``foampile doctor`` shows, in the order a bootstrap would fix them."""
-    checks = [_check_tools(), _check_version(), _check_headers(), _check_compiler(), _check_library()]
+    checks = [_check_tools(), _check_version(), _check_headers(), _check_compiler(), *_check_native()]
     return checks + [_check_python(module, dist) for module, dist in PYTHON_DEPS.items()]
 
 

@@ -1,12 +1,19 @@
-"""Building foampile's C++ viscosity library (``libfoampile.so``) against Debian's OpenFOAM.
+"""Building foampile's C++ code against Debian's OpenFOAM: the library (``libfoampile.so``: the
+viscosity laws, function objects, boundary condition, fvOption) and the solver derived from
+interFoam (``granularInterFoam``).
 
-The sources keep OpenFOAM's wmake layout (``Make/files``, ``Make/options``) so that anyone with a
-full OpenFOAM can still ``wmake`` them; but Debian ships no wmake, so this module reads those two
-files (through ``files``) and calls g++ itself with the flags Debian's OpenFOAM was built with.
+The sources keep OpenFOAM's wmake layout (``Make/files``, ``Make/options`` beside each target's
+sources: the library's at the top of ``openfoam_src/``, the solver's in
+``openfoam_src/solvers/granularInterFoam/``) so that anyone with a full OpenFOAM can still
+``wmake`` them; but Debian ships no wmake, so this module reads those files (``wmake``) and calls
+g++ itself with the flags Debian's OpenFOAM was built with.
 
-A built library lives in a cache folder named after a hash of everything that decides its bytes
-(the sources, the OpenFOAM package, the flags), so it is built once per change and never rebuilt
-otherwise, and two versions of the sources never overwrite each other's library.
+Everything built from one version of the sources lives in one cache folder, the native build,
+named after a hash of everything that decides its bytes (the sources, the OpenFOAM package, the
+flags): it is built once per change and never rebuilt otherwise, and two versions of the sources
+never overwrite each other's. A case names the library and the solver by name only, as OpenFOAM
+users do; the runner (``tools``) and a case's ``Allrun`` put this folder on ``PATH`` and
+``LD_LIBRARY_PATH``.
 """
 
 from __future__ import annotations
@@ -50,7 +57,10 @@ CXXFLAGS: tuple[str, ...] = (
 )
 # --no-as-needed keeps the DT_NEEDED entries even for libraries we reference only through
 # static constructors (run-time selection tables), which is how OpenFOAM plugins work.
-LDFLAGS: tuple[str, ...] = ("-shared", "-Xlinker", "--add-needed", "-Xlinker", "--no-as-needed", "-L/usr/lib")
+LDFLAGS: tuple[str, ...] = ("-Xlinker", "--add-needed", "-Xlinker", "--no-as-needed", "-L/usr/lib")
+LIBRARY_LDFLAGS: tuple[str, ...] = ("-shared",)
+# What wmake adds to every executable's link line after its EXE_LIBS.
+EXECUTABLE_LIBS: tuple[str, ...] = ("dl", "m")
 
 # Include dirs (below the headers cache) and libraries that every OpenFOAM library needs, whether
 # or not Make/options names them: wmake adds the first two itself, and the rest are what a
@@ -107,18 +117,19 @@ def headers_usable(headers: Path) -> bool:
     return all((headers / inc).is_dir() for inc in DEFAULT_INCLUDES)
 
 
-def make_lninclude(lib_dir: Path, inc_dir: Path | None = None) -> Path:
+def make_lninclude(lib_dir: Path, inc_dir: Path | None = None, *, skip: Sequence[Path] = ()) -> Path:
     """Fill ``inc_dir`` (default ``lib_dir/lnInclude``) with relative symlinks to every source file
     below ``lib_dir``, as ``wmakeLnInclude -u`` does; returns ``inc_dir``.
 
     OpenFOAM code includes headers by bare name from anywhere in a library, and this flat folder
     is what makes that work. When two files share a name the first in sorted order wins, so the
-    result does not depend on directory order.
+    result does not depend on directory order. Folders in ``skip`` (another target's sources
+    below this one's) are left out.
     """
     inc_dir = inc_dir or lib_dir / "lnInclude"
     inc_dir.mkdir(parents=True, exist_ok=True)
     seen: set[str] = set()
-    for path in _lninclude_files(lib_dir):
+    for path in _lninclude_files(lib_dir, skip):
         if path.name in seen:
             continue
         seen.add(path.name)
@@ -129,10 +140,13 @@ def make_lninclude(lib_dir: Path, inc_dir: Path | None = None) -> Path:
     return inc_dir
 
 
-def _lninclude_files(lib_dir: Path) -> list[Path]:
+def _lninclude_files(lib_dir: Path, skip: Sequence[Path] = ()) -> list[Path]:
     found: list[Path] = []
+    skipped = {Path(p).resolve() for p in skip}
     for root, dirs, files in os.walk(lib_dir):
-        dirs[:] = sorted(d for d in dirs if d not in _LNINCLUDE_PRUNE)
+        dirs[:] = sorted(
+            d for d in dirs if d not in _LNINCLUDE_PRUNE and Path(root, d).resolve() not in skipped
+        )
         found.extend(Path(root, f) for f in sorted(files) if Path(f).suffix in _LNINCLUDE_SUFFIXES)
     return found
 
@@ -175,16 +189,56 @@ def source_key(source_dir: Path | None = None, package_version: str | None = Non
         # Length prefixes keep (name, content) pairs from running into each other.
         name = path.relative_to(source_dir).as_posix().encode()
         digest.update(len(name).to_bytes(8, "little") + name + len(data).to_bytes(8, "little") + data)
-    for part in (package_version, CXX, *CXXFLAGS, *LDFLAGS, *DEFAULT_INCLUDES, *DEFAULT_LIBS):
+    for part in (package_version, CXX, *CXXFLAGS, *LDFLAGS, *LIBRARY_LDFLAGS, *EXECUTABLE_LIBS,
+                 *DEFAULT_INCLUDES, *DEFAULT_LIBS):
         digest.update(part.encode() + b"\0")
     return digest.hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class Target:
+    """One thing the sources build: the folder its ``Make/`` is in, and what ``Make/files`` says."""
+
+    directory: Path
+    make: MakeFiles
+
+
+def targets(source_dir: Path | None = None) -> list[Target]:
+    """The library (``Make/`` at the top of ``source_dir``) first, then every other folder below
+    with a ``Make/files`` of its own (the solver), in a stable order."""
+    source_dir = source_dir or openfoam_src_dir()
+    found = [Target(source_dir, parse_make_files(source_dir / "Make" / "files"))]
+    for make in sorted(source_dir.rglob("Make/files")):
+        folder = make.parent.parent
+        if folder != source_dir and "lnInclude" not in folder.parts:
+            found.append(Target(folder, parse_make_files(make)))
+    return found
+
+
+def native_dir(source_dir: Path | None = None) -> Path:
+    """The cache folder of the native build of the current sources (built or not)."""
+    source_dir = source_dir or openfoam_src_dir()
+    return cache_root() / "lib" / source_key(source_dir)
 
 
 def expected_library_path(source_dir: Path | None = None) -> Path:
     """Where the library for the current sources is (or would be) cached; builds nothing."""
     source_dir = source_dir or openfoam_src_dir()
-    name = parse_make_files(source_dir / "Make" / "files").library
-    return cache_root() / "lib" / source_key(source_dir) / f"{name}.so"
+    library = next(t.make for t in targets(source_dir) if not t.make.executable)
+    return native_dir(source_dir) / library.file_name
+
+
+def expected_solver_path(name: str, source_dir: Path | None = None) -> Path:
+    """Where the solver ``name`` of the current sources is (or would be) cached; builds nothing."""
+    source_dir = source_dir or openfoam_src_dir()
+    names = [t.make.target for t in targets(source_dir) if t.make.executable]
+    if name not in names:
+        raise FoampileError(f"openfoam_src/ builds no solver {name!r} (it builds {', '.join(names) or 'none'})")
+    return native_dir(source_dir) / name
+
+
+def _native_complete(folder: Path, source_dir: Path) -> bool:
+    return all((folder / t.make.file_name).is_file() for t in targets(source_dir))
 
 
 # --------------------------------------------------------------------------------------------
@@ -193,18 +247,23 @@ def expected_library_path(source_dir: Path | None = None) -> Path:
 
 @dataclass(frozen=True)
 class BuildPlan:
-    """The g++ invocations for one library, independent of where the objects go."""
+    """The g++ invocations for one library or executable, independent of where the objects go."""
 
     sources: tuple[Path, ...]
     compile_flags: tuple[str, ...]
     link_libs: tuple[str, ...]
-    library: str
+    file_name: str
+    executable: bool = False
+
+    @property
+    def link_flags(self) -> tuple[str, ...]:
+        return (*CXXFLAGS, *LDFLAGS, *(() if self.executable else LIBRARY_LDFLAGS))
 
 
 def plan_build(source_dir: Path, headers: Path, lninclude: Path) -> BuildPlan:
-    """Turn Make/files and Make/options into compiler arguments.
+    """Turn Make/files and Make/options of the target in ``source_dir`` into compiler arguments.
 
-    ``lninclude`` is the sources' own flat include folder (wmake's ``-IlnInclude``), made in the
+    ``lninclude`` is the target's own flat include folder (wmake's ``-IlnInclude``), made in the
     build folder so the source tree stays untouched.
     """
     files = parse_make_files(source_dir / "Make" / "files")
@@ -217,8 +276,11 @@ def plan_build(source_dir: Path, headers: Path, lninclude: Path) -> BuildPlan:
     return BuildPlan(
         sources=tuple(source_dir / s for s in files.sources),
         compile_flags=(*CXXFLAGS, *options.flags, *(f"-I{inc}" for inc in includes)),
-        link_libs=tuple(dict.fromkeys((*DEFAULT_LIBS, *options.libs))),
-        library=files.library,
+        link_libs=tuple(dict.fromkeys(
+            (*DEFAULT_LIBS, *options.libs, *(EXECUTABLE_LIBS if files.executable else ()))
+        )),
+        file_name=files.file_name,
+        executable=files.executable,
     )
 
 
@@ -248,29 +310,34 @@ def _first_error(output: str) -> str:
     return "the compiler failed without an 'error:' line"
 
 
-def _compile_and_link(plan: BuildPlan, obj_dir: Path, out: Path) -> tuple[bool, str]:
-    """Compile every source (two at a time) and link ``out``; returns (success, full output)."""
-    objects = [obj_dir / (s.name + f".{i}.o") for i, s in enumerate(plan.sources)]
+def _compile_and_link(plans: Sequence[BuildPlan], obj_dir: Path, stage: Path) -> tuple[bool, str]:
+    """Compile every source of every plan (two at a time) and link each into ``stage``; returns
+    (success, full output)."""
+    objects = [[obj_dir / f"{p}.{s.name}.{i}.o" for i, s in enumerate(plan.sources)] for p, plan in enumerate(plans)]
     commands = [
         [CXX, *plan.compile_flags, "-c", str(s), "-o", str(o)]
-        for s, o in zip(plan.sources, objects, strict=True)
+        for plan, objs in zip(plans, objects, strict=True)
+        for s, o in zip(plan.sources, objs, strict=True)
     ]
     with ThreadPoolExecutor(max_workers=min(_COMPILE_JOBS, len(commands))) as pool:
         results = list(pool.map(_run, commands))
     log = "".join(text for _, text in results)
     if any(code != 0 for code, _ in results):
         return False, log
-    link = [
-        CXX,
-        *CXXFLAGS,
-        *LDFLAGS,
-        *map(str, objects),
-        *(f"-l{lib}" for lib in plan.link_libs),
-        "-o",
-        str(out),
-    ]
-    code, text = _run(link)
-    return code == 0, log + text
+    for plan, objs in zip(plans, objects, strict=True):
+        link = [
+            CXX,
+            *plan.link_flags,
+            *map(str, objs),
+            *(f"-l{lib}" for lib in plan.link_libs),
+            "-o",
+            str(stage / plan.file_name),
+        ]
+        code, text = _run(link)
+        log += text
+        if code != 0:
+            return False, log
+    return True, log
 
 
 def _remove_stale_builds(lib_root: Path) -> None:
@@ -284,32 +351,37 @@ def _remove_stale_builds(lib_root: Path) -> None:
             pass
 
 
-def build_library(source_dir: Path, headers: Path, dest: Path, log_path: Path, report: Report) -> Path:
-    """Build ``source_dir`` into ``dest`` (``<lib_root>/<key>/libX.so``), atomically.
+def build_native(source_dir: Path, headers: Path, dest: Path, log_path: Path, report: Report) -> Path:
+    """Build every target of ``source_dir`` into the folder ``dest`` (``<lib_root>/<key>``), atomically.
 
     Everything happens in a temporary sibling folder, and the finished ``<key>`` folder is renamed
-    into place in one step: a crash or Ctrl-C never leaves a half-written library where
+    into place in one step: a crash or Ctrl-C never leaves a half-written library or solver where
     ``library_path`` would find it, and a concurrent build of the same key just loses the race.
     """
-    lib_root = dest.parent.parent
+    lib_root = dest.parent
     lib_root.mkdir(parents=True, exist_ok=True)
     _remove_stale_builds(lib_root)
-    tmp = Path(tempfile.mkdtemp(prefix=f".build-{dest.parent.name}-", dir=lib_root))
+    tmp = Path(tempfile.mkdtemp(prefix=f".build-{dest.name}-", dir=lib_root))
     try:
-        plan = plan_build(source_dir, headers, make_lninclude(source_dir, tmp / "lnInclude"))
-        stage = tmp / dest.parent.name
+        plans = []
+        for i, target in enumerate(targets(source_dir)):
+            # Each target's headers only: the library's folder holds the solver's below it.
+            nested = [t.directory for t in targets(source_dir) if t.directory != target.directory]
+            lninclude = make_lninclude(target.directory, tmp / f"lnInclude-{i}", skip=nested)
+            plans.append(plan_build(target.directory, headers, lninclude))
+        stage = tmp / dest.name
         (tmp / "obj").mkdir()
         stage.mkdir()
-        count = f"{len(plan.sources)} source file" + ("s" if len(plan.sources) != 1 else "")
-        report(f"compiling {plan.library}.so ({count}) ...")
+        names = " and ".join(
+            f"{p.file_name} ({len(p.sources)} source file{'s' if len(p.sources) != 1 else ''})" for p in plans
+        )
+        report(f"compiling {names} ...")
         start = time.monotonic()
-        ok, log = _compile_and_link(plan, tmp / "obj", stage / dest.name)
+        ok, log = _compile_and_link(plans, tmp / "obj", stage)
         log_path.write_text(log)
         if not ok:
-            raise FoampileError(
-                f"building {plan.library}.so failed: {_first_error(log)} (full log: {log_path})"
-            )
-        _move_into_place(stage, dest.parent)
+            raise FoampileError(f"building {dest.name} failed: {_first_error(log)} (full log: {log_path})")
+        _move_into_place(stage, dest)
         report(f"built {dest} in {time.monotonic() - start:.1f} s")
         return dest
     finally:
@@ -327,6 +399,36 @@ def _move_into_place(stage: Path, final: Path) -> None:
             raise
 
 
+def native_path(
+    build: bool = True,
+    report: Report = print,
+    *,
+    source_dir: Path | None = None,
+    headers: Path | None = None,
+) -> Path:
+    """The native build (library and solver) of the current sources, built first if missing (and
+    ``build``).
+
+    An existing build is returned as it is: its folder name is the hash of all its inputs, so it
+    cannot be stale.
+    """
+    source_dir = source_dir or openfoam_src_dir()
+    dest = native_dir(source_dir)
+    if _native_complete(dest, source_dir):
+        return dest
+    if not build:
+        raise FoampileError(
+            "the viscosity library and solver are not built for the current sources: run `foampile bootstrap`"
+        )
+    headers = headers or headers_dir()
+    if not headers_usable(headers):
+        raise FoampileError(f"OpenFOAM headers not found in {headers}: run `foampile bootstrap`")
+    if shutil.which(CXX) is None:
+        raise FoampileError(f"{CXX} not found: run `foampile bootstrap` (or apt-get install g++)")
+    log_path = dest.parent / f"{dest.name}.build.log"
+    return build_native(source_dir, headers, dest, log_path, report)
+
+
 def library_path(
     build: bool = True,
     report: Report = print,
@@ -334,23 +436,8 @@ def library_path(
     source_dir: Path | None = None,
     headers: Path | None = None,
 ) -> Path:
-    """The cached library for the current sources, built first if missing (and ``build``).
-
-    An existing library is returned as it is: its folder name is the hash of all its inputs, so
-    it cannot be stale.
-    """
+    """The cached library for the current sources (with the rest of the native build), built first
+    if missing (and ``build``)."""
     source_dir = source_dir or openfoam_src_dir()
-    dest = expected_library_path(source_dir)
-    if dest.is_file():
-        return dest
-    if not build:
-        raise FoampileError(
-            "the viscosity library is not built for the current sources: run `foampile bootstrap`"
-        )
-    headers = headers or headers_dir()
-    if not headers_usable(headers):
-        raise FoampileError(f"OpenFOAM headers not found in {headers}: run `foampile bootstrap`")
-    if shutil.which(CXX) is None:
-        raise FoampileError(f"{CXX} not found: run `foampile bootstrap` (or apt-get install g++)")
-    log_path = dest.parent.parent / f"{dest.parent.name}.build.log"
-    return build_library(source_dir, headers, dest, log_path, report)
+    native_path(build, report, source_dir=source_dir, headers=headers)
+    return expected_library_path(source_dir)

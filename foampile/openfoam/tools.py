@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Callable
 
 from ..errors import FoampileError
+from .build import native_dir
 from .install import openfoam_env
 
 LOG_TAIL_LINES = 25
@@ -48,9 +49,20 @@ def die_with_parent() -> None:
     ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
 
 
+def native_env(base: dict[str, str], native: Path | None = None) -> dict[str, str]:
+    """``base`` with foampile's native build (``native``, default the current sources') first on
+    ``PATH`` and ``LD_LIBRARY_PATH``: a case names the solver and ``libfoampile.so`` by name only,
+    as OpenFOAM users do, and dlopen finds a bare name on LD_LIBRARY_PATH."""
+    folder = str(native or native_dir())
+    env = dict(base)
+    for name in ("PATH", "LD_LIBRARY_PATH"):
+        env[name] = folder + (f":{env[name]}" if env.get(name) else "")
+    return env
+
+
 def tool_env(case_dir: Path) -> dict[str, str]:
     # OpenFOAM prints a warning at every frame of a stack trace when PWD is not the working directory.
-    return {**openfoam_env(), "PWD": str(Path(case_dir).resolve())}
+    return native_env({**openfoam_env(), "PWD": str(Path(case_dir).resolve())})
 
 
 def run_tool(

@@ -17,10 +17,17 @@ _CXX_SUFFIXES = (".C", ".cc", ".cpp", ".cxx")
 
 @dataclass(frozen=True)
 class MakeFiles:
-    """What ``Make/files`` says: the sources to compile and the library's name (``libfoampile``)."""
+    """What ``Make/files`` says: the sources to compile and what they make, a library
+    (``LIB = .../libfoampile``) or an executable (``EXE = .../granularInterFoam``)."""
 
     sources: tuple[str, ...]
-    library: str
+    target: str
+    executable: bool = False
+
+    @property
+    def file_name(self) -> str:
+        """The built file's name: ``libfoampile.so``, ``granularInterFoam``."""
+        return self.target if self.executable else f"{self.target}.so"
 
 
 @dataclass(frozen=True)
@@ -81,23 +88,30 @@ def _expand(text: str, variables: Mapping[str, str]) -> str:
 
 
 def parse_make_files(path: Path) -> MakeFiles:
-    """Read a wmake ``Make/files``: source lines, local variables, and ``LIB = .../libname``."""
+    """Read a wmake ``Make/files``: source lines, local variables, and ``LIB = .../libname`` or
+    ``EXE = .../name``."""
     variables, others = _assignments(_logical_lines(path.read_text()))
-    if "LIB" not in variables:
-        raise FoampileError(f"{path} has no 'LIB = ...' line, so it does not describe a library")
-    library = Path(variables["LIB"].split()[-1]).name
-    local = {k: v for k, v in variables.items() if k != "LIB"}
+    kinds = [name for name in ("LIB", "EXE") if name in variables]
+    if len(kinds) != 1:
+        raise FoampileError(
+            f"{path} has {'both' if kinds else 'neither'} 'LIB = ...' {'and' if kinds else 'nor'} 'EXE = ...',"
+            " so it does not describe one library or executable"
+        )
+    kind = kinds[0]
+    target = Path(variables[kind].split()[-1]).name
+    local = {k: v for k, v in variables.items() if k != kind}
     sources = tuple(tok for line in others for tok in _expand(line, local).split())
     bad = [s for s in sources if not s.endswith(_CXX_SUFFIXES)]
     if bad:
         raise FoampileError(f"{path} lists {bad[0]!r}, which is not a C++ source file")
     if not sources:
         raise FoampileError(f"{path} lists no source files")
-    return MakeFiles(sources=sources, library=library)
+    return MakeFiles(sources=sources, target=target, executable=kind == "EXE")
 
 
 def parse_make_options(path: Path) -> MakeOptions:
-    """Read a wmake ``Make/options``: ``-I`` entries and flags of EXE_INC, ``-l`` entries of LIB_LIBS."""
+    """Read a wmake ``Make/options``: ``-I`` entries and flags of EXE_INC, ``-l`` entries of LIB_LIBS
+    (a library's) and EXE_LIBS (an executable's)."""
     variables, _ = _assignments(_logical_lines(path.read_text()))
     includes: list[str] = []
     flags: list[str] = []
@@ -111,10 +125,10 @@ def parse_make_options(path: Path) -> MakeOptions:
         else:
             flags.append(token)
     libs: list[str] = []
-    for token in variables.get("LIB_LIBS", "").split():
+    for token in f'{variables.get("LIB_LIBS", "")} {variables.get("EXE_LIBS", "")}'.split():
         if token.startswith("-l"):
             libs.append(token[2:])
         elif not token.startswith("-L"):
             # -L entries point at $(FOAM_LIBBIN), which is /usr/lib on Debian and always searched.
-            raise FoampileError(f"{path}: LIB_LIBS entry {token!r} is not a -l library")
+            raise FoampileError(f"{path}: LIB_LIBS/EXE_LIBS entry {token!r} is not a -l library")
     return MakeOptions(includes=tuple(includes), libs=tuple(libs), flags=tuple(flags))

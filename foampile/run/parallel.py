@@ -47,12 +47,13 @@ def check_ranks(ranks: int, cells: int, *, oversubscribe: bool = False) -> None:
         )
 
 
-def solver_command(ranks: int) -> list[str]:
-    """interFoam, serial or under mpirun (root is allowed through openfoam_env's variables)."""
+def solver_command(solver: str, ranks: int) -> list[str]:
+    """The solver (interFoam, granularInterFoam), serial or under mpirun (root is allowed through
+    openfoam_env's variables)."""
     if ranks == 1:
-        return ["interFoam"]
+        return [solver]
     oversubscribe = ["--oversubscribe"] if ranks > usable_cores() else []
-    return ["mpirun", "-np", str(ranks), *oversubscribe, "interFoam", "-parallel"]
+    return ["mpirun", "-np", str(ranks), *oversubscribe, solver, "-parallel"]
 
 
 def arrange(case_dir: Path, ranks: int, report: Callable[[str], None]) -> dict[str, float]:

@@ -119,8 +119,8 @@ class ProgressPrinter:
     """
 
     def __init__(self, end_time: float, watch: RestWatch, stream: TextIO = sys.stdout, interval_s: float = 5.0,
-                 status_file: Path | None = None):
-        self.end_time, self.watch = end_time, watch
+                 status_file: Path | None = None, solver: str = "interFoam"):
+        self.end_time, self.watch, self.solver = end_time, watch, solver
         self.stream, self.status_file = stream, status_file
         self.status = ""
         self.tty = stream.isatty()
@@ -149,7 +149,7 @@ class ProgressPrinter:
         self.status = f"t = {progress.time:.3g} s, " + (f"rest in ~{wall(estimate.stop_at)}"
                                                         if estimate.stop_at is not None else "no estimate of rest")
         return (
-            f"  interFoam t = {progress.time:.4g} s  Co {progress.courant:.2f}  dt {progress.delta_t:.2e} s"
+            f"  {self.solver} t = {progress.time:.4g} s  Co {progress.courant:.2f}  dt {progress.delta_t:.2e} s"
             f"  peak grain speed {progress.peak_speed:.3f} m/s  wall {now - self.started:.0f} s"
             f"  {rest}; cap t = {self.end_time:g} s in {wall(self.end_time)}"
         )

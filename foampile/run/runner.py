@@ -1,4 +1,5 @@
-"""Run a case: blockMesh, setFields, (decomposePar,) interFoam, with live progress and each tool's log kept.
+"""Run a case: blockMesh, setFields, (decomposePar,) the solver its controlDict names (granularInterFoam
+or interFoam), with live progress and each tool's log kept.
 
 The solver's output is read line by line as it is written (``progress``), checked for the failure
 classes at every step (``failures``), and the outcome recorded in ``run.json`` (``record``).
@@ -15,6 +16,7 @@ from typing import Callable, TextIO
 from ..case import ALPHA_FIELD, case_lock, read_case, require_times
 from ..errors import FoampileError
 from ..openfoam import files
+from ..openfoam.build import native_dir
 from ..openfoam.install import require_openfoam
 from ..openfoam.tools import ToolFailed, log_tail, run_tool
 from ..scene import ResolvedScene
@@ -26,7 +28,11 @@ from .status import Status
 
 # What a restart reads from the latest written time, besides the phase field.
 RESTART_FIELDS = ("U", "p_rgh")
-SOLVER_LOG = "log.interFoam"
+
+
+def solver_log(case_dir: Path) -> str:
+    """The name of the solver's log in a case: ``log.<application>`` (``log.granularInterFoam``)."""
+    return f"log.{files.case_application(case_dir)}"
 
 
 class RunFailed(FoampileError):
@@ -68,9 +74,9 @@ def set_aside_incomplete_times(case_dir: Path, report: Callable[[str], None]) ->
 
 def earlier_segments(case_dir: Path) -> list[Path]:
     """The logs of the solver runs an interrupted or failed run left, oldest first
-    (``log.interFoam.1``, ``.2``, ...): the run continues from them and costs them too."""
+    (``log.granularInterFoam.1``, ``.2``, ...): the run continues from them and costs them too."""
     found = []
-    for path in Path(case_dir).glob(f"{SOLVER_LOG}.*"):
+    for path in Path(case_dir).glob(f"{solver_log(case_dir)}.*"):
         if path.suffix[1:].isdigit():
             found.append((int(path.suffix[1:]), path))
     return [path for _, path in sorted(found)]
@@ -80,14 +86,22 @@ def _keep_earlier_segment(case_dir: Path) -> files.SolverCost:
     """Keep the log of a solver run that did not end the case's run (it is overwritten otherwise),
     and return what all earlier segments cost."""
     earlier = earlier_segments(case_dir)
-    if (case_dir / SOLVER_LOG).is_file():
-        kept = case_dir / f"{SOLVER_LOG}.{len(earlier) + 1}"
-        os.replace(case_dir / SOLVER_LOG, kept)
+    log = solver_log(case_dir)
+    if (case_dir / log).is_file():
+        kept = case_dir / f"{log}.{len(earlier) + 1}"
+        os.replace(case_dir / log, kept)
         earlier.append(kept)
     cost = files.NO_COST
     for log in earlier:
         cost = cost + files.solver_cost(log)
     return cost
+
+
+def _found_library(case_dir: Path) -> str | None:
+    named = next(iter(files.case_libraries(case_dir)), None)
+    if named is None or "/" in named:
+        return named
+    return str(native_dir() / named)
 
 
 def run_case(
@@ -100,7 +114,7 @@ def run_case(
     progress_stream: TextIO = sys.stdout,
     status_file: Path | None = None,
 ) -> RunRecord:
-    """blockMesh and setFields (once), then interFoam from the last written time until rest.
+    """blockMesh and setFields (once), then the solver from the last written time until rest.
 
     The run is watched step by step and stopped as soon as it shows one of the failure classes
     (``failures``); reaching the end-time cap without rest is the class ``creeping``. Whatever
@@ -132,6 +146,7 @@ def _run(
 
     tools: dict[str, float] = {}
     started = time.monotonic()
+    solver, log = files.case_application(case_dir), solver_log(case_dir)
     if not files.has_mesh(case_dir):
         report("blockMesh: meshing the box")
         tools["blockMesh"] = run_tool(case_dir, ["blockMesh"])
@@ -141,13 +156,13 @@ def _run(
         report("setFields: filling the pile")
         tools["setFields"] = run_tool(case_dir, ["setFields"])
     else:
-        report(f"interFoam: continuing from t = {written[-1]:g} s")
+        report(f"{solver}: continuing from t = {written[-1]:g} s")
     tools.update(arrange(case_dir, ranks, report))
 
     numerics = resolved.scene.numerics
     progress = Progress(time=written[-1] if written else 0.0)
     watch = RestWatch(resolved.time_scale, resolved.rest_speed, resolved.rest_duration, resolved.rest_check_from)
-    printer = ProgressPrinter(numerics.end_time, watch, progress_stream, status_file=status_file)
+    printer = ProgressPrinter(numerics.end_time, watch, progress_stream, status_file=status_file, solver=solver)
 
     def on_line(line: str) -> None:
         if progress.update(line):
@@ -157,22 +172,22 @@ def _run(
 
     earlier = _keep_earlier_segment(case_dir)
     ranks_text = f" on {ranks} ranks" if ranks > 1 else ""
-    report(f"interFoam{ranks_text}: running to rest or t = {numerics.end_time:g} s")
+    report(f"{solver}{ranks_text}: running to rest or t = {numerics.end_time:g} s")
     failure: failures.Failure | None = None
     tail = None
     try:
-        tools["interFoam"] = run_tool(case_dir, solver_command(ranks), on_line, log_name=SOLVER_LOG)
+        tools[solver] = run_tool(case_dir, solver_command(solver, ranks), on_line, log_name=log)
     except _Stop as stop:
         failure = stop.failure
     except ToolFailed as crash:
-        failure, tail = failures.Failure(Status.CRASHED, f"interFoam exited with code {crash.code}"), crash.tail
+        failure, tail = failures.Failure(Status.CRASHED, f"{solver} exited with code {crash.code}"), crash.tail
     finally:
         printer(progress, final=True)
     if failure is None and progress.rest_since is None:
         failure = failures.creeping(progress, numerics.end_time, resolved.rest_speed, resolved.rest_duration,
                                     resolved.rest_check_from)
     if failure is not None and tail is None:
-        tail = log_tail(case_dir / SOLVER_LOG)
+        tail = log_tail(case_dir / log)
     record = RunRecord(
         status=Status.AT_REST if failure is None else failure.kind,
         simulated_time_s=progress.time,
@@ -188,17 +203,18 @@ def _run(
         log_tail=tail,
         ranks=ranks,
         openfoam_version=openfoam_version,
-        library=next(iter(files.case_libraries(case_dir)), None),
+        # Where the library the case names was found (tools.native_env put it on LD_LIBRARY_PATH).
+        library=_found_library(case_dir),
         cpu_time_s=earlier.cpu_time_s + progress.cpu_time,
         segments=1 + len(earlier_segments(case_dir)),
     )
     write_run_record(case_dir, record)
     if failure is not None:
         if failure.kind == Status.CRASHED:
-            report(f"interFoam crashed; the end of log.interFoam:\n{tail}")
+            report(f"{solver} crashed; the end of {log}:\n{tail}")
         raise RunFailed(record, case_dir)
     report(
-        f"interFoam: the collapse ended at t = {record.time_to_rest_s:g} s (time to rest); the run stopped at"
+        f"{solver}: the collapse ended at t = {record.time_to_rest_s:g} s (time to rest); the run stopped at"
         f" t = {record.simulated_time_s:g} s, after {record.steps} steps and {record.wall_time_s:.1f} s wall"
     )
     return record

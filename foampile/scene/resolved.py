@@ -37,6 +37,17 @@ ALPHA_TOLERANCE = 1e-3
 # 4-5 at 5 mm, 8-10 at 2.5 mm, 10-12 at 2 mm; docs/speed-accuracy.md).
 PRESSURE_CORRECTOR_LENGTH = 0.025  # [m]: correctors = this / cell size
 MIN_PRESSURE_CORRECTORS = 5
+# granularInterFoam's correctors each solve the momentum equation and one pressure equation built
+# for a stiff phase; each cuts the pressure residual about threefold whatever the viscous number,
+# and with the pressure extrapolated in time two leave the deposit within 0.5 % of the converged
+# loop (docs/model.md, "The pressure-velocity coupling").
+GRANULAR_PRESSURE_CORRECTORS = 2
+# The Courant numbers each solver is run at by default (docs/speed-accuracy.md): interFoam's at
+# 0.25, where halving it changes the deposit by under 1 % and its converged loop does not flicker;
+# granularInterFoam's over the grains only (the air squirting ahead of the front does not set the
+# step), at 0.5.
+DEFAULT_COURANT = {"interFoam": 0.25, "granularInterFoam": 0.5}
+DEFAULT_PRESSURE_SOLVER = {"interFoam": "PCG", "granularInterFoam": "GAMG"}
 # The Courant numbers set the step. Once the grains are slow (the end of the collapse, a pile at
 # rest) they would let it grow without bound, and the viscous number with it, beyond what the
 # pressure correctors converge; so the step is also kept to the Courant number's at half the
@@ -90,6 +101,11 @@ class ResolvedScene:
     initial_time_step: float  # [s]
     pressure_correctors: int
     limits: FailureLimits
+    # The Courant numbers and the pressure's linear solver as the case got them ("auto" resolved
+    # for its solver). Defaults: cases recorded before they existed ran interFoam at these.
+    max_courant: float = 0.25
+    max_alpha_courant: float = 0.25
+    pressure_solver: str = "PCG"
     foampile_version: str = __version__
     # The kinds of scene (docs/model.md): what the grainsAtRest record's sums are multiplied by
     # (None: per metre of depth of a plane mesh), a slot's side-wall condition, and the side
@@ -148,15 +164,21 @@ def resolve(scene: Scene) -> ResolvedScene:
     def pick(value: float | str, auto: float) -> float:
         return auto if value == AUTO else float(value)
 
+    numerics = scene.numerics
+    max_courant = pick(numerics.max_courant, DEFAULT_COURANT[numerics.solver])
+    max_alpha_courant = pick(numerics.max_alpha_courant, max_courant)
     # The steps are set to a few digits, as a person writes a step: the solver gets these values,
     # and case.json records them as it gets them (the first step too: derived.first_time_step).
     max_time_step = _digits(4, pick(
-        scene.numerics.max_time_step,
-        scene.numerics.max_courant * mesh.smallest_spacing / (SLOW_SPEED_FRACTION * velocity_scale(pile)),
+        numerics.max_time_step,
+        max_courant * mesh.smallest_spacing / (SLOW_SPEED_FRACTION * velocity_scale(pile)),
     ))
-    numerics = scene.numerics
     slip_length = pick(scene.walls.slip_length, 2.0 * scene.grains.diameter)
-    correctors = MIN_PRESSURE_CORRECTORS, math.ceil(PRESSURE_CORRECTOR_LENGTH / mesh.smallest_spacing - 1e-9)
+    if numerics.solver == "granularInterFoam":
+        correctors = GRANULAR_PRESSURE_CORRECTORS
+    else:
+        correctors = max(MIN_PRESSURE_CORRECTORS,
+                         math.ceil(PRESSURE_CORRECTOR_LENGTH / mesh.smallest_spacing - 1e-9))
     # grainsAtRest reports cell centres: the last column's centre is half a cell from the far wall.
     # A layer that fills the channel touches the far wall from the start, and that is no failure.
     far_wall = mesh.length - mesh.dx if pile.length < mesh.length - mesh.dx else None
@@ -174,9 +196,13 @@ def resolve(scene: Scene) -> ResolvedScene:
         bulk_alpha=BULK_ALPHA,
         max_time_step=max_time_step,
         initial_time_step=first_time_step(scene, mesh),
-        pressure_correctors=int(pick(numerics.pressure_correctors, max(correctors))),
+        pressure_correctors=int(pick(numerics.pressure_correctors, correctors)),
+        max_courant=max_courant,
+        max_alpha_courant=max_alpha_courant,
+        pressure_solver=(DEFAULT_PRESSURE_SOLVER[numerics.solver] if numerics.pressure_solver == AUTO
+                         else numerics.pressure_solver),
         limits=FailureLimits(
-            max_courant=10.0 * max(numerics.max_courant, numerics.max_alpha_courant),
+            max_courant=10.0 * max(max_courant, max_alpha_courant),
             max_speed=10.0 * math.sqrt(2.0 * GRAVITY * mesh.height),
             min_time_step=1e-4 * max_time_step,
             volume_tolerance=numerics.volume_tolerance,

@@ -194,15 +194,26 @@ class Walls:
     )
 
 
+Solver = Literal["granularInterFoam", "interFoam"]
 VelocitySolver = Literal["PBiCGStab", "smoothSolver"]
-PressureSolver = Literal["PCG", "GAMG"]
+PressureSolver = Literal["auto", "PCG", "GAMG"]
 
 
 @dataclass(frozen=True)
 class Numerics:
+    solver: Solver = _f(
+        "granularInterFoam",
+        "granularInterFoam (interFoam with a pressure-velocity coupling for stiff grains: openfoam_src/solvers,"
+        " docs/model.md) or interFoam (stock, the reference)",
+    )
     cell_size: float = _f(0.005, "target cell size (snapped so the pile spans whole cells)", "m", gt=0)
-    max_courant: float = _f(0.25, "maximum Courant number: it sets the time step", "", gt=0, le=10)
-    max_alpha_courant: float = _f(0.25, "maximum interface Courant number", "", gt=0, le=10)
+    max_courant: float | str = _f(
+        AUTO, 'maximum Courant number: it sets the time step, or "auto" (granularInterFoam 0.5 over the grains,'
+        " interFoam 0.25 over every cell)", "", gt=0, le=10,
+    )
+    max_alpha_courant: float | str = _f(
+        AUTO, 'maximum interface Courant number, or "auto" (as max_courant)', "", gt=0, le=10
+    )
     max_time_step: float | str = _f(
         AUTO, 'largest time step, or "auto" (max_courant dx / (0.5 sqrt(g H)): the Courant step at half the'
         " collapse's speed, a bound for slow grains)", "s", gt=0,
@@ -220,13 +231,16 @@ class Numerics:
     momentum_predictor: bool = _f(True, "solve the momentum equation before the pressure (PIMPLE momentumPredictor)")
     outer_correctors: int = _f(1, "PIMPLE outer correctors per step (each re-evaluates the viscosity)", "", ge=1, le=100)
     pressure_correctors: int | str = _f(
-        AUTO, 'pressure correctors per step (PIMPLE nCorrectors), or "auto" (0.025 m / cell size, at least 5:'
-        " a converged pressure-velocity loop)", "", ge=1, le=200,
+        AUTO, 'pressure correctors per step (PIMPLE nCorrectors), or "auto" (granularInterFoam: 2, each a momentum'
+        " and a pressure solve; interFoam: 0.025 m / cell size, at least 5: a converged PISO loop)", "", ge=1, le=200,
     )
     velocity_solver: VelocitySolver = _f(
         "PBiCGStab", "linear solver of the momentum equation: PBiCGStab (with DILU) or smoothSolver (symGaussSeidel)"
     )
-    pressure_solver: PressureSolver = _f("PCG", "linear solver of the pressure equation: PCG (with DIC) or GAMG")
+    pressure_solver: PressureSolver = _f(
+        AUTO, 'linear solver of the pressure equation: PCG (with DIC), GAMG, or "auto" (granularInterFoam GAMG,'
+        " interFoam PCG)",
+    )
 
 
 @dataclass(frozen=True)

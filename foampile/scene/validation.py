@@ -144,6 +144,21 @@ def _check_scene(scene: Scene) -> None:
     _check_rheology(scene.rheology)
     _check_geometry(scene)
     _check_physics_and_rest(scene)
+    _check_solver(scene)
+
+
+def _check_solver(scene: Scene) -> None:
+    numerics = scene.numerics
+    if numerics.solver == "granularInterFoam" and not numerics.momentum_predictor:
+        raise ConfigError(
+            "numerics.momentum_predictor = false is allowed with numerics.solver = interFoam only:"
+            " granularInterFoam's coupling is built on the implicit momentum solve"
+        )
+    if numerics.solver == "granularInterFoam" and numerics.outer_correctors > 1:
+        raise ConfigError(
+            f"numerics.outer_correctors = {numerics.outer_correctors} is allowed with numerics.solver = interFoam"
+            " only (granularInterFoam: 1; its numerics.pressure_correctors each solve the momentum equation)"
+        )
 
 
 # How far from their defaults the rest and runout thresholds may go before they stop meaning what

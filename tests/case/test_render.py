@@ -34,7 +34,7 @@ def test_a_case_has_every_file_and_the_scene_values() -> None:
     assert float(transport["sigma"]) == 2e-5
     assert float(transport["air"]["nu"]) == pytest.approx(1e-5)  # 1e-5 Pa s / 1 kg/m^3
     control = parse_dictionary_text(files["system/controlDict"])
-    assert f'"{LIBRARY}"' in control["libs"]
+    assert control["libs"] == ['"libfoampile.so"'] and control["application"] == "granularInterFoam"
     assert float(control["endTime"]) == scene.numerics.end_time
     mesh = mesh_for(scene)
     assert f"({mesh.nx} {mesh.ny} 1)" in files["system/blockMeshDict"]
@@ -55,6 +55,21 @@ def test_case_json_records_the_numbers_the_solver_gets(preset: str) -> None:
     # Every number is written exactly (one filter); the steps are set to a few digits, as a person
     # would write them, where they are chosen (resolve), not where they are printed.
     assert len(repr(recorded["max_time_step"])) <= 9 and len(repr(recorded["initial_time_step"])) <= 9
+
+
+def test_a_case_names_the_library_and_solver_by_name_only() -> None:
+    """Issue 19, item 19: no file of a case holds the cache's path (it could not move to a node with
+    another home); Allrun finds the build by its key below the cache that runs it."""
+    for solver in ("granularInterFoam", "interFoam"):
+        files = render_case(resolve(load_scene(preset="case-i", overrides=[f"numerics.solver={solver}"])), LIBRARY)
+        assert not [name for name, text in files.items() if str(LIBRARY.parent) in text]
+        control = parse_dictionary_text(files["system/controlDict"])
+        assert control["application"] == solver
+        for function in control["functions"].values():
+            assert function["libs"] == ['"libfoampile.so"']
+        allrun = files["Allrun"]
+        assert f"/lib/{LIBRARY.parent.name}}}" in allrun and "FOAMPILE_NATIVE" in allrun
+        assert f"\n{solver} > log.{solver} 2>&1\n" in allrun
 
 
 def test_walls_follow_the_scene() -> None:

@@ -73,7 +73,7 @@ def test_a_wall_friction_slot_is_plane_with_the_side_walls_in_fvoptions() -> Non
     assert "frontAndBack" in files["system/blockMeshDict"] and "symmetryPlane" not in files["system/blockMeshDict"]
     options = parse_dictionary_text(files["constant/fvOptions"])["sideWalls"]
     assert options["type"] == "sideWallFriction"
-    assert f'"{LIBRARY}"' in options["libs"]
+    assert options["libs"] == ['"libfoampile.so"']
     coeffs = options["sideWallFrictionCoeffs"]
     assert float(coeffs["width"]) == 0.02 and float(coeffs["muW"]) == 0.3
     assert coeffs["alpha"] == "alpha.grains" and coeffs["p"] == "p"

@@ -59,6 +59,7 @@ def make_fake_tarball(path: Path) -> Path:
         "src/meshTools": "meshTools/meshTools.H",
         "src/transportModels/incompressible": "viscosityModels/viscosityModel/viscosityModel.H",
         "src/functionObjects/field": "fieldAverage/fieldAverage.H",
+        "src/TurbulenceModels/turbulenceModels": "turbulenceModel.H",
     }
     with tarfile.open(path, "w:bz2") as archive:
         for lib, header in libs.items():
@@ -68,6 +69,10 @@ def make_fake_tarball(path: Path) -> Path:
         _add(archive, "wmake/wmakeLnInclude", "#!/bin/sh\n")
         _add(archive, "wmake/wcleanBuild", symlink_to="wmakeLnInclude")
         _add(archive, "src/sampling/Make/files", "y.C\nLIB = liby\n")
+        # The solver's own sources: interFoam's, and the VoF files it includes.
+        _add(archive, "applications/solvers/multiphase/interFoam/pEqn.H", "// pEqn.H\n")
+        _add(archive, "applications/solvers/multiphase/VoF/alphaEqn.H", "// alphaEqn.H\n")
+        _add(archive, "applications/solvers/incompressible/pimpleFoam/pEqn.H", "// not needed\n")
         _add(archive, "tutorials/damBreak/system/controlDict", "tutorial")
     return path
 
@@ -221,8 +226,13 @@ def test_ensure_headers_extracts_only_what_is_needed(cache: Path) -> None:
 
     assert headers == cache / native.HEADERS_DIRNAME
     assert (headers / bootstrap.HEADERS_STAMP).is_file()
-    assert sorted(p.name for p in headers.iterdir()) == [bootstrap.HEADERS_STAMP, "src", "wmake"]
+    assert sorted(p.name for p in headers.iterdir()) == [bootstrap.HEADERS_STAMP, "applications", "src", "wmake"]
     assert not (headers / "src" / "sampling").exists() and not (headers / "tutorials").exists()
+    solvers = headers / "applications" / "solvers"
+    assert (solvers / "multiphase" / "interFoam" / "pEqn.H").is_file()
+    assert (solvers / "multiphase" / "VoF" / "alphaEqn.H").is_file()
+    assert not (solvers / "incompressible").exists()
+    assert (headers / "src" / "TurbulenceModels" / "turbulenceModels" / "lnInclude" / "turbulenceModel.H").exists()
     assert os.access(headers / "wmake" / "wmakeLnInclude", os.X_OK)
     assert (headers / "wmake" / "wcleanBuild").is_symlink()
     link = headers / "src" / "OpenFOAM" / "lnInclude" / "IOobject.H"
@@ -257,6 +267,18 @@ def test_ensure_headers_redoes_an_interrupted_extraction(cache: Path) -> None:
     assert (headers / bootstrap.HEADERS_STAMP).is_file()
     assert not (partial / "half-written.H").exists()
     assert (partial / "lnInclude" / "IOobject.H").exists()
+
+
+def test_ensure_headers_redoes_an_older_foampile_extraction(cache: Path) -> None:
+    """A headers cache from before the solver (its stamp lists fewer parts) is extracted again."""
+    make_fake_tarball(cache / "downloads" / bootstrap.ORIG_TARBALL)
+    old = cache / native.HEADERS_DIRNAME
+    (old / "src" / "OpenFOAM").mkdir(parents=True)
+    (old / bootstrap.HEADERS_STAMP).write_text(f"{bootstrap.ORIG_TARBALL}\n")  # the old stamp: no parts
+    assert not bootstrap.headers_complete(old)
+    headers = bootstrap.ensure_headers(lambda _: None)
+    assert bootstrap.headers_complete(headers)
+    assert (headers / "applications" / "solvers" / "multiphase" / "interFoam" / "pEqn.H").is_file()
 
 
 def test_ensure_headers_rejects_a_wrong_tarball(cache: Path) -> None:
@@ -299,6 +321,7 @@ def test_doctor_reports_missing_things_with_a_fix(
         "OpenFOAM headers",
         "C++ compiler",
         "viscosity library",
+        "solver granularInterFoam",
     ):
         assert not checks[name].ok, name
         assert checks[name].fix == "foampile bootstrap", name
@@ -310,7 +333,7 @@ def test_doctor_reports_missing_things_with_a_fix(
     table = bootstrap.format_doctor(checks.values())
     assert "MISSING  OpenFOAM tools" in table
     assert "fix: foampile bootstrap" in table and "fix: pip install no-such-dist" in table
-    assert table.splitlines()[-1] == "6 check(s) failed"
+    assert table.splitlines()[-1] == "7 check(s) failed"
 
 
 def test_doctor_finds_tools_on_path(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -338,11 +361,23 @@ def test_format_doctor_all_ok() -> None:
     ]
 
 
-def test_ensure_library_reports_a_cached_library(cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    expected = native.expected_library_path()
-    expected.parent.mkdir(parents=True)
-    expected.write_bytes(b"\x7fELF")
-    monkeypatch.setattr(native, "build_library", lambda *a, **k: pytest.fail("must not rebuild"))
+def test_ensure_native_reports_a_cached_build(cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    folder = native.native_dir()
+    folder.mkdir(parents=True)
+    for target in native.targets():
+        (folder / target.make.file_name).write_bytes(b"\x7fELF")
+    monkeypatch.setattr(native, "build_native", lambda *a, **k: pytest.fail("must not rebuild"))
     messages: list[str] = []
-    assert bootstrap.ensure_library(messages.append) == expected
-    assert messages == [f"viscosity library: present ({expected})"]
+    assert bootstrap.ensure_native(messages.append) == folder
+    assert messages == [f"viscosity library and granularInterFoam: present ({folder})"]
+
+
+def test_ensure_native_builds_what_is_missing(cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A cached library without the solver (half of a build, by hand) is built again, whole."""
+    (folder := native.native_dir()).mkdir(parents=True)
+    (folder / "libfoampile.so").write_bytes(b"\x7fELF")
+    built: list[Path] = []
+    monkeypatch.setattr(bootstrap, "ensure_compiler", lambda report: None)
+    monkeypatch.setattr(native, "headers_usable", lambda headers: True)
+    monkeypatch.setattr(native, "build_native", lambda source, headers, dest, log, report: built.append(dest) or dest)
+    assert bootstrap.ensure_native(lambda _: None) == folder and built == [folder]

@@ -85,7 +85,7 @@ def cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
 
 def test_parse_make_files_expands_variables_and_drops_comments(src_tree: Path) -> None:
     parsed = wmake.parse_make_files(src_tree / "Make" / "files")
-    assert parsed.library == "libfoampile"
+    assert parsed.target == "libfoampile" and parsed.file_name == "libfoampile.so" and not parsed.executable
     assert parsed.sources == (
         "viscosityModels/First/First.C",
         "viscosityModels/Second/Second.C",
@@ -93,10 +93,18 @@ def test_parse_make_files_expands_variables_and_drops_comments(src_tree: Path) -
     )
 
 
-def test_parse_make_files_without_lib_is_an_error(tmp_path: Path) -> None:
+def test_parse_make_files_of_an_executable(tmp_path: Path) -> None:
     files = tmp_path / "files"
-    files.write_text("a.C\nEXE = $(FOAM_APPBIN)/thing\n")
-    with pytest.raises(FoampileError, match="LIB"):
+    files.write_text("thing.C\n\nEXE = $(FOAM_USER_APPBIN)/thing\n")
+    parsed = wmake.parse_make_files(files)
+    assert parsed.executable and parsed.target == parsed.file_name == "thing" and parsed.sources == ("thing.C",)
+
+
+@pytest.mark.parametrize("lines", ["a.C\n", "a.C\nLIB = libx\nEXE = $(FOAM_APPBIN)/thing\n"])
+def test_parse_make_files_needs_one_lib_or_exe(tmp_path: Path, lines: str) -> None:
+    files = tmp_path / "files"
+    files.write_text(lines)
+    with pytest.raises(FoampileError, match=r"'LIB = \.\.\.' .* 'EXE = \.\.\.'"):
         wmake.parse_make_files(files)
 
 
@@ -258,8 +266,29 @@ def test_library_path_returns_a_cached_library_without_building(
     def no_build(*args: object, **kwargs: object) -> Path:
         raise AssertionError("must not rebuild a cached library")
 
-    monkeypatch.setattr(native, "build_library", no_build)
+    monkeypatch.setattr(native, "build_native", no_build)
     assert native.library_path(source_dir=src_tree, report=lambda _: None) == expected
+
+
+def test_targets_are_the_library_then_the_solvers_below_it(src_tree: Path, fake_headers: Path, tmp_path: Path) -> None:
+    solver = src_tree / "solvers" / "mySolver"
+    (solver / "Make").mkdir(parents=True)
+    (solver / "Make" / "files").write_text("mySolver.C\n\nEXE = $(FOAM_USER_APPBIN)/mySolver\n")
+    (solver / "Make" / "options").write_text("EXE_INC = -I$(LIB_SRC)/finiteVolume/lnInclude\n\nEXE_LIBS = -lmeshTools\n")
+    (solver / "mySolver.C").write_text("int main() {}\n")
+    (solver / "pEqnMine.H").write_text("// the solver's own\n")
+    found = native.targets(src_tree)
+    assert [(t.directory, t.make.file_name) for t in found] == [(src_tree, "libfoampile.so"), (solver, "mySolver")]
+    assert native.expected_solver_path("mySolver", src_tree) == native.native_dir(src_tree) / "mySolver"
+    with pytest.raises(FoampileError, match="no solver 'interFoam'"):
+        native.expected_solver_path("interFoam", src_tree)
+    # The library's headers leave the solver's out; the solver links as an executable.
+    library_headers = native.make_lninclude(src_tree, tmp_path / "lib-inc", skip=[solver])
+    assert not (library_headers / "pEqnMine.H").exists() and (library_headers / "First.H").exists()
+    plan = native.plan_build(solver, fake_headers, native.make_lninclude(solver, tmp_path / "exe-inc"))
+    assert plan.executable and plan.file_name == "mySolver"
+    assert "-shared" not in plan.link_flags and {"meshTools", "dl", "m"} <= set(plan.link_libs)
+    assert "-shared" in native.plan_build(src_tree, fake_headers, library_headers).link_flags
 
 
 def test_library_path_without_build_says_to_bootstrap(src_tree: Path, cache: Path) -> None:

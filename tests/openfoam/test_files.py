@@ -86,6 +86,20 @@ def test_the_solver_lines_foampile_reads() -> None:
     assert files.parse_log_line("Solving for Ux, Initial residual = 1") is None
 
 
+def test_a_granular_log_says_what_each_step_did() -> None:
+    """``fixtures/logs/log.granularInterFoam``: three steps of Case I at 5 mm, from the middle of a run
+    (the lines before the first ``Time =`` belong to a step whose start is not in the file)."""
+    steps = files.step_work(FIXTURES / "logs" / "log.granularInterFoam")
+    assert [step.time for step in steps] == [0.138665, 0.139696]
+    first = steps[0]
+    assert first.count("p_rgh") == 2 and first.solves["p_rgh"] == [1, 4] and first.solves["Ux"] == [2, 4]
+    assert first.count("alpha.grains") == 1 and first.count("nothing") == 0
+    assert first.profile == {"alpha": 0.002668701, "viscosity": 0.000490859, "momentum": 0.004361814,
+                             "pressure": 0.00278001, "pressureSolve": 0.002601514, "other": 8.7323e-05}
+    # The grains' Courant number is the one the step and foampile's checks go by, not the air's.
+    assert files.parse_log_line("Courant Number of all cells max: 0.2660181") is None
+
+
 def test_times_folders_and_completeness(tmp_path: Path) -> None:
     case = tmp_path / "c"
     shutil.copytree(RESTARTED, case)

@@ -34,7 +34,7 @@ from support.verification import (
     read_layer_profiles,
     run_tools,
     solution_times,
-    start_interfoam,
+    start_solver,
     stop_run,
     wait_for_log,
     write_channel,
@@ -70,7 +70,7 @@ def run_with_an_edit(root: Path, library: Path, name: str) -> tuple[Law, Law, Ch
     )
     case = write_channel(root / name, old, library, channel)
     run_tools(case, "blockMesh")
-    process = start_interfoam(case)
+    process = start_solver(case)
 
     def reached(t: float):
         return lambda line: line.kind == "time" and line.values[0] >= t - 1e-9

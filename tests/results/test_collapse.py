@@ -67,7 +67,7 @@ def test_case_i_summary_has_every_key_and_the_outputs_exist(case_i: Path) -> Non
     assert s["openfoam_version"] == "v1912"
     for name in ("profiles.csv", "history.csv", "final_profile.png"):
         assert (case_i / "post" / name).stat().st_size > 0
-    for log in ("log.blockMesh", "log.setFields", "log.interFoam"):
+    for log in ("log.blockMesh", "log.setFields", "log.granularInterFoam"):
         assert (case_i / log).is_file()
 
 

@@ -41,7 +41,7 @@ def start_run(case: Path, until: str = "\nTime = 0.06") -> subprocess.Popen[str]
     process = subprocess.Popen([sys.executable, "-m", "foampile", "run", str(case)],
                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                                preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    log = case / "log.interFoam"
+    log = case / "log.granularInterFoam"
     deadline = time.monotonic() + 120
     # Wait until the solver has written at least one time folder past the start.
     while time.monotonic() < deadline:
@@ -120,9 +120,9 @@ def test_a_resumed_run_reports_the_rest_and_history_of_an_uninterrupted_one(tmp_
     # Its cost is the sum of its segments: every step computed, the steps computed again included,
     # and the interrupted segment's time (it used to record its last segment only).
     record = read_run_record(parted)
-    assert record.segments == 2 and (parted / "log.interFoam.1").is_file()
-    first = (parted / "log.interFoam.1").read_text().count("\nTime = ")
-    assert first > 0 and resumed.time_steps == first + (parted / "log.interFoam").read_text().count("\nTime = ")
+    assert record.segments == 2 and (parted / "log.granularInterFoam.1").is_file()
+    first = (parted / "log.granularInterFoam.1").read_text().count("\nTime = ")
+    assert first > 0 and resumed.time_steps == first + (parted / "log.granularInterFoam").read_text().count("\nTime = ")
     assert resumed.time_steps >= uninterrupted.time_steps
     assert resumed.cpu_time_s is not None and resumed.cpu_time_s > 0
     a, b = read_history(whole), read_history(parted)
@@ -145,5 +145,5 @@ def test_a_second_run_of_a_case_in_use_is_refused_naming_the_first(tmp_path: Pat
     assert first.wait(timeout=120) == 0, first.stderr.read()
     record = read_run_record(case)
     assert record is not None and record.ok
-    steps = (case / "log.interFoam").read_text().count("\nTime = ")
+    steps = (case / "log.granularInterFoam").read_text().count("\nTime = ")
     assert steps == record.steps, "one solver wrote the log, from start to end"

@@ -37,7 +37,7 @@ def test_allrun_runs_the_case_with_plain_openfoam(tmp_path: Path, library: Path)
     case = tmp_path / "c"
     write_case(load_scene(preset="case-i", overrides=TINY), case, library)
     subprocess.run(["./Allrun"], cwd=case, env=openfoam_env(), check=True, timeout=300)
-    assert "\nEnd\n" in (case / "log.interFoam").read_text()
+    assert "\nEnd\n" in (case / "log.granularInterFoam").read_text()
     assert (case / "0.02" / "alpha.grains").is_file()
     assert (case / "case.foam").is_file()
 
@@ -52,7 +52,7 @@ def test_allrun_continues_a_case_without_filling_the_pile_again(tmp_path: Path, 
     subprocess.run(["./Allrun"], cwd=case, env=openfoam_env(), check=True, timeout=300)
     # setFields writes into the latest time: had it run again, the pile would be a rectangle again.
     assert (case / "0.02" / "alpha.grains").read_bytes() == latest
-    steps = [line.values[0] for line in map(parse_log_line, (case / "log.interFoam").read_text().splitlines())
+    steps = [line.values[0] for line in map(parse_log_line, (case / "log.granularInterFoam").read_text().splitlines())
              if line is not None and line.kind == "time"]
     assert steps[0] > 0.02 and steps[-1] == pytest.approx(0.03), "continued from t = 0.02 s to the new end"
 

@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from foampile.scene import estimate_runout, load_scene, mesh_for, resolve
+from foampile.scene import ResolvedScene, estimate_runout, load_scene, mesh_for, resolve
 
 
 def test_runout_estimate_follows_the_glass_bead_laws() -> None:
@@ -42,15 +42,21 @@ def test_auto_values() -> None:
     assert resolved.slip_length == pytest.approx(2 * scene.grains.diameter)
     assert resolved.rest_speed == pytest.approx(0.05 * math.sqrt(9.81 * 0.1))
     assert resolved.runout_threshold == pytest.approx(0.001)
-    assert resolved.max_time_step == pytest.approx(0.25 * 0.005 / (0.5 * math.sqrt(9.81 * 0.1)), rel=1e-3)  # 4 digits
-    assert resolved.pressure_correctors == 5  # 0.025 m / 5 mm
+    # granularInterFoam's Courant number 0.5, to 4 digits
+    assert resolved.max_courant == resolved.max_alpha_courant == 0.5
+    assert resolved.max_time_step == pytest.approx(0.5 * 0.005 / (0.5 * math.sqrt(9.81 * 0.1)), rel=1e-3)
+    assert resolved.pressure_correctors == 2 and resolved.pressure_solver == "GAMG"
 
 
-def test_pressure_correctors_grow_like_one_over_dx() -> None:
-    def correctors(cell: float) -> int:
-        return resolve(load_scene(preset="case-i", overrides=[f"numerics.cell_size={cell}"])).pressure_correctors
+def test_pressure_correctors_grow_like_one_over_dx_with_interfoam_only() -> None:
+    def resolved(cell: float, solver: str) -> ResolvedScene:
+        return resolve(load_scene(preset="case-i", overrides=[f"numerics.cell_size={cell}", f"numerics.solver={solver}"]))
 
-    assert [correctors(c) for c in (0.01, 0.005, 0.0025, 0.002)] == [5, 5, 10, 13]
+    cells = (0.01, 0.005, 0.0025, 0.00125)
+    assert [resolved(c, "interFoam").pressure_correctors for c in cells] == [5, 5, 10, 20]
+    assert [resolved(c, "granularInterFoam").pressure_correctors for c in cells] == [2, 2, 2, 2]
+    reference = resolved(0.005, "interFoam")
+    assert (reference.max_courant, reference.max_alpha_courant, reference.pressure_solver) == (0.25, 0.25, "PCG")
     assert resolve(load_scene(preset="case-i", overrides=["numerics.pressure_correctors=7"])).pressure_correctors == 7
 
 

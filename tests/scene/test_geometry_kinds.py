@@ -100,9 +100,8 @@ def test_a_resolved_slot_is_half_its_width_deep() -> None:
     assert resolved.grain_volume == pytest.approx(0.06 * 0.2)
     assert resolved.side_wall == "partial_slip"  # as the floor
     # The step bound and the pressure correctors count the spacing across the slot too.
-    fine = resolve(load_scene(preset="mui-slot", overrides=["geometry.slot_cells=8"]))
-    assert fine.max_time_step == pytest.approx(fine.scene.numerics.max_courant * 0.0025 / (0.5 * (9.81 * 0.2) ** 0.5),
-                                               rel=1e-3)
+    fine = resolve(load_scene(preset="mui-slot", overrides=["geometry.slot_cells=8", "numerics.solver=interFoam"]))
+    assert fine.max_time_step == pytest.approx(fine.max_courant * 0.0025 / (0.5 * (9.81 * 0.2) ** 0.5), rel=1e-3)
     assert fine.pressure_correctors == 10  # 0.025 m / 2.5 mm
     assert resolve(load_scene(preset="mui-slot", overrides=["walls.side=no_slip"])).side_wall == "no_slip"
 

@@ -76,7 +76,8 @@ def test_run_study_from_python_refuses_what_the_command_refuses(tmp_path: Path, 
 
 
 def test_a_study_keeps_the_scenes_courant_number_unless_told(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    # Its cases are then the scene's own runs (the presets' 0.25); it used to put 0.5 in every case.
+    # Its cases are then the scene's own runs (granularInterFoam's 0.5, interFoam's 0.25); it used to
+    # put 0.5 in every case.
     import foampile.studies
     from foampile.cli import main
 
@@ -86,7 +87,9 @@ def test_a_study_keeps_the_scenes_courant_number_unless_told(tmp_path: Path, mon
     assert main(["study", "--preset", "case-i", "--set", "numerics.max_courant=0.4", "--cell-sizes", "0.01",
                  str(tmp_path / "b")]) == 0
     assert main(["study", "--preset", "case-i", "--cell-sizes", "0.01", "--max-courant", "1,2", str(tmp_path / "c")]) == 0
-    assert [[s.max_courant for s in grid] for grid in grids] == [[0.25], [0.4], [1.0, 2.0]]
+    assert main(["study", "--preset", "case-i", "--set", "numerics.solver=interFoam", "--cell-sizes", "0.01",
+                 str(tmp_path / "d")]) == 0
+    assert [[s.max_courant for s in grid] for grid in grids] == [[0.5], [0.4], [1.0, 2.0], [0.25]]
 
 
 @pytest.mark.openfoam

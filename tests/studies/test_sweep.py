@@ -245,7 +245,7 @@ def test_a_killed_sweep_stops_its_solvers_and_a_rerun_continues_them(tmp_path: P
     # A solver killed while writing can leave a time folder without all its fields; continuing
     # from it must not crash.
     assert not crashed, f"the continued run failed: {crashed}"
-    assert "interFoam: continuing from t = " in (out / "friction_angle=30" / "log.foampile").read_text()
+    assert "granularInterFoam: continuing from t = " in (out / "friction_angle=30" / "log.foampile").read_text()
     # The same command once more starts nothing and post-processes nothing: it reports what was done.
     summaries = {c: (out / c / "post" / "summary.json").stat().st_mtime_ns for c, s in statuses.items() if s != "invalid"}
     third = subprocess.run(args, capture_output=True, text=True, timeout=120)

@@ -1,6 +1,6 @@
-"""Small interFoam cases with exact answers, to verify the grains' viscosity library in isolation.
+"""Small cases with exact answers, to verify the grains' viscosity library in isolation.
 
-Each case is a real interFoam run with the real ``libfoampile.so``; its physics files
+Each case is a real run of the scene's solver (granularInterFoam by default) with the real ``libfoampile.so``; its physics files
 (``transportProperties``, ``fvSchemes``, ``fvSolution``, ``turbulenceProperties``) are rendered
 from the product's templates for a scene, so the rheology keys reach the library exactly as in a
 collapse. Only the geometry, the boundaries and the time control are the case's own:
@@ -46,11 +46,16 @@ PHYSICS_FILES = (
 )
 
 def run_tools(case: Path, *tools: str) -> float:
-    """blockMesh then interFoam (or the tools given), each to log.<tool>; returns the wall time [s]."""
+    """blockMesh then the case's solver (or the tools given), each to log.<tool>; returns the wall time [s]."""
     started = time.monotonic()
-    for tool in tools or ("blockMesh", "interFoam"):
+    for tool in tools or ("blockMesh", files.case_application(case)):
         run_tool(case, [tool])
     return time.monotonic() - started
+
+
+def solver_log_path(case: Path) -> Path:
+    """The log of the case's solver, log.<application>."""
+    return case / f"log.{files.case_application(case)}"
 
 
 def solution_times(case: Path) -> list[str]:
@@ -200,12 +205,13 @@ def initial_velocity(ch: Channel) -> str:
     return nonuniform_list("vector", rows)
 
 
-def control_dict(library: Path, end_time: float, delta_t: float, write_interval: float) -> str:
+def control_dict(library: Path, end_time: float, delta_t: float, write_interval: float,
+                 solver: str = "granularInterFoam") -> str:
     return foam_file(
         "dictionary",
         "controlDict",
         f"""
-application     interFoam;
+application     {solver};
 startFrom       latestTime;
 startTime       0;
 stopAt          endTime;
@@ -268,7 +274,9 @@ def write_channel(case: Path, scene: Scene, library: Path, ch: Channel) -> Path:
     texts = {name: rendered[name] for name in PHYSICS_FILES}
     texts.update(channel_fields(ch))
     texts["system/blockMeshDict"] = channel_block_mesh(ch)
-    texts["system/controlDict"] = control_dict(library, ch.end_time, ch.delta_t, ch.write_interval)
+    # The scene's solver, which the rendered fvSolution is for.
+    texts["system/controlDict"] = control_dict(library, ch.end_time, ch.delta_t, ch.write_interval,
+                                               scene.numerics.solver)
     gx, gy, gz = ch.gravity
     texts["constant/g"] = foam_file(
         "uniformDimensionedVectorField", "g", f"dimensions [0 1 -2 0 0 0 0];\nvalue ({num(gx)} {num(gy)} {num(gz)});"
@@ -336,14 +344,14 @@ def read_layer_profiles(case: Path, ch: Channel, time_name: str) -> list[Profile
 # Runs that are changed while they run (runTimeModifiable)
 
 
-def start_interfoam(case: Path) -> subprocess.Popen[bytes]:
-    """interFoam in the background, its output to log.interFoam (blockMesh must have run)."""
-    return start_tool(case, ["interFoam"])
+def start_solver(case: Path) -> subprocess.Popen[bytes]:
+    """The case's solver in the background, its output to its log (blockMesh must have run)."""
+    return start_tool(case, [files.case_application(case)])
 
 
 def solver_log(case: Path) -> list[files.LogLine]:
-    """The lines of log.interFoam that foampile reads, so far."""
-    log = case / "log.interFoam"
+    """The lines of the solver's log that foampile reads, so far."""
+    log = solver_log_path(case)
     text = log.read_text(errors="replace") if log.exists() else ""
     return [line for line in map(files.parse_log_line, text.splitlines()) if line is not None]
 
@@ -357,13 +365,13 @@ def wait_for_log(
     case: Path, what: str, seen: Callable[[files.LogLine], bool], process: subprocess.Popen[bytes],
     timeout: float = 60.0,
 ) -> None:
-    """Poll log.interFoam until a line ``seen`` accepts appears; fail if the solver ends or time runs out."""
+    """Poll the solver's log until a line ``seen`` accepts appears; fail if the solver ends or time runs out."""
     deadline = time.monotonic() + timeout
     while not any(seen(line) for line in solver_log(case)):
         if process.poll() is not None:
-            raise FoampileError(f"interFoam ended (exit {process.returncode}) before {what}:\n{log_tail(case / 'log.interFoam')}")
+            raise FoampileError(f"the solver ended (exit {process.returncode}) before {what}:\n{log_tail(solver_log_path(case))}")
         if time.monotonic() > deadline:
-            raise FoampileError(f"no {what} in {case / 'log.interFoam'} after {timeout:g} s")
+            raise FoampileError(f"no {what} in {solver_log_path(case)} after {timeout:g} s")
         time.sleep(0.05)
 
 
@@ -376,7 +384,7 @@ def stop_run(case: Path, process: subprocess.Popen[bytes], timeout: float = 60.0
         stop(process)
         raise FoampileError(f"interFoam in {case} did not stop within {timeout:g} s") from None
     if code != 0:
-        raise FoampileError(f"interFoam failed in {case} (exit {code}):\n{log_tail(case / 'log.interFoam')}")
+        raise FoampileError(f"the solver failed in {case} (exit {code}):\n{log_tail(solver_log_path(case))}")
 
 
 # --------------------------------------------------------------------------------------------

@@ -15,21 +15,22 @@ Its modules, one concern each (as foamlib keeps parsing, serialisation and I/O a
 wmake's ``Make/files`` and ``Make/options`` are read beside their only user, ``openfoam/wmake.py``.
 """
 
-from .dictionaries import case_libraries, foam_number, read_dictionary, read_header, set_entries, write_text
+from .dictionaries import case_application, case_libraries, foam_number, read_dictionary, read_header, set_entries, write_text
 from .fields import field_classes, read_cell_fields, read_scalar, read_vector
 from .layout import (
     cell_count, data_root, has_mesh, processor_count, processor_roots, time_folder_complete, time_value,
     written_times,
 )
 from .logs import (
-    GRAINS_AT_REST, GRAINS_AT_REST_COLUMNS, NO_COST, LogLine, SolverCost, grains_at_rest_segments, parse_log_line,
-    read_grains_at_rest, solver_cost, solver_iterations,
+    GRAINS_AT_REST, GRAINS_AT_REST_COLUMNS, NO_COST, LogLine, SolverCost, StepWork, grains_at_rest_segments,
+    parse_log_line, read_grains_at_rest, solver_cost, solver_iterations, step_work,
 )
 
 __all__ = [
-    "GRAINS_AT_REST", "GRAINS_AT_REST_COLUMNS", "LogLine", "NO_COST", "SolverCost", "case_libraries", "cell_count",
+    "GRAINS_AT_REST", "GRAINS_AT_REST_COLUMNS", "LogLine", "NO_COST", "SolverCost", "case_application", "case_libraries", "cell_count",
     "data_root", "field_classes", "foam_number", "grains_at_rest_segments", "has_mesh", "parse_log_line",
     "processor_count", "processor_roots", "read_cell_fields", "read_dictionary", "read_grains_at_rest",
-    "read_header", "read_scalar", "read_vector", "set_entries", "solver_cost", "solver_iterations", "time_folder_complete",
+    "read_header", "read_scalar", "read_vector", "set_entries", "solver_cost", "solver_iterations", "step_work", "StepWork",
+    "time_folder_complete",
     "time_value", "write_text", "written_times",
 ]

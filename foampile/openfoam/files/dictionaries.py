@@ -74,3 +74,11 @@ def case_libraries(case: Path) -> list[str]:
     """The libraries a case's controlDict loads (``libs``), as written."""
     libs = read_dictionary(Path(case) / "system" / "controlDict").get("libs", [])
     return [str(lib).strip('"') for lib in libs]
+
+
+def case_application(case: Path) -> str:
+    """The solver a case's controlDict names (``application``)."""
+    application = read_dictionary(Path(case) / "system" / "controlDict").get("application")
+    if not application:
+        raise FoampileError(f"{Path(case) / 'system' / 'controlDict'} names no application (the solver to run)")
+    return str(application)

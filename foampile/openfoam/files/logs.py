@@ -95,14 +95,51 @@ def solver_cost(log: Path) -> SolverCost:
     return SolverCost(steps, cpu, clock)
 
 
+_SOLVE = re.compile(r"Solving for (\S+), Initial residual = \S+, Final residual = \S+, No Iterations (\d+)")
+# granularInterFoam's per-step profile (openfoam_src/solvers/granularInterFoam/stepProfile.H).
+_PROFILE = re.compile(r"^Profile:((?: [A-Za-z]+ [-+0-9.eE]+)+) s$")
+
+
 def solver_iterations(log: Path) -> dict[str, float]:
     """Mean linear-solver iterations per solve of each field, from a solver log."""
-    pattern = re.compile(r"Solving for (\S+), Initial residual = \S+, Final residual = \S+, No Iterations (\d+)")
     counts: dict[str, list[int]] = {}
     for line in Path(log).read_text(errors="replace").splitlines():
-        if m := pattern.search(line):
+        if m := _SOLVE.search(line):
             counts.setdefault(m.group(1), []).append(int(m.group(2)))
     return {field: sum(n) / len(n) for field, n in counts.items()}
+
+
+@dataclass(frozen=True)
+class StepWork:
+    """What one time step of a solver log did: its linear solves and their iterations per field
+    (``{"p_rgh": [12, 3], "Ux": [5, 4], ...}``), and, from granularInterFoam, the CPU seconds of
+    each part of the step (``alpha``, ``viscosity``, ``momentum``, ``pressure``, ``pressureSolve``,
+    ``other``; empty for interFoam, which does not say)."""
+
+    time: float
+    solves: dict[str, list[int]]
+    profile: dict[str, float]
+
+    def count(self, field: str) -> int:
+        """How many times ``field`` was solved for in this step (``p_rgh``: the pressure solves)."""
+        return len(self.solves.get(field, []))
+
+
+def step_work(log: Path) -> list[StepWork]:
+    """Every time step of a solver log, in order (a step cut short by the end of the log included)."""
+    steps: list[StepWork] = []
+    for line in Path(log).read_text(errors="replace").splitlines():
+        parsed = _LOG_PATTERNS["time"].match(line)
+        if parsed:
+            steps.append(StepWork(float(parsed.group(1)), {}, {}))
+        elif not steps:
+            continue
+        elif m := _SOLVE.search(line):
+            steps[-1].solves.setdefault(m.group(1), []).append(int(m.group(2)))
+        elif m := _PROFILE.match(line):
+            words = m.group(1).split()
+            steps[-1].profile.update({name: float(value) for name, value in zip(words[::2], words[1::2])})
+    return steps
 
 
 def read_grains_at_rest(case: Path) -> dict[str, np.ndarray]:

@@ -1,0 +1,94 @@
+"""granularInterFoam's coupling: a constant amount of work per step whatever the cell size, and
+interFoam's answer (issue 16).
+
+interFoam's PISO loop needs correctors in proportion to 1/dx for grains some 10^5 times more viscous
+than the air (numerics.pressure_correctors "auto": 5 at 5 mm, 10 at 2.5 mm, 20 at 1.25 mm), each with
+its own pressure solve; granularInterFoam's two correctors converge the same loop on any mesh
+(docs/model.md, "The pressure-velocity coupling"). Measured on Case I here: the count of pressure
+solves in every step of the log is 2 at 10 mm and at 5 mm, and the deposit is interFoam's (Courant
+0.25 over every cell, its converged loop) to within 1 % at 5 mm (runout +0.0 %, final height
+-0.1 % on this machine); at 2.5 mm too (benchmarks/coupling.py). Halving granularInterFoam's
+Courant number changes its deposit by under 1 % (tests/run/test_time_step.py).
+"""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from foampile.case import write_case
+from foampile.openfoam import files
+from foampile.openfoam.tools import tool_env
+from foampile.results import post_process
+from foampile.run import run_case
+from foampile.scene import load_scene
+
+pytestmark = pytest.mark.openfoam
+
+
+def run(root: Path, library: Path, name: str, *overrides: str):
+    case = root / name
+    write_case(load_scene(preset="case-i", overrides=list(overrides)), case, library)
+    run_case(case, report=lambda m: None)
+    return case, post_process(case, report=lambda m: None)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory: pytest.TempPathFactory, library: Path) -> dict:
+    root = tmp_path_factory.mktemp("coupling")
+    return {
+        "granular 10 mm": run(root, library, "g10", "numerics.cell_size=0.01"),
+        "granular 5 mm": run(root, library, "g5", "numerics.cell_size=0.005"),
+        "interFoam 5 mm": run(root, library, "i5", "numerics.cell_size=0.005", "numerics.solver=interFoam"),
+    }
+
+
+def pressure_solves(case: Path) -> list[int]:
+    log = case / f"log.{files.case_application(case)}"
+    return [step.count("p_rgh") for step in files.step_work(log)]
+
+
+def test_pressure_solves_per_step_do_not_grow_with_the_mesh(runs: dict) -> None:
+    coarse, fine = (pressure_solves(runs[k][0]) for k in ("granular 10 mm", "granular 5 mm"))
+    # Every step (the last one, cut short where the run stopped at rest, aside) solves twice.
+    assert set(coarse[:-1]) == set(fine[:-1]) == {2}
+    # interFoam at 5 mm: its auto count, 5 per step (10 at 2.5 mm).
+    assert set(pressure_solves(runs["interFoam 5 mm"][0])[:-1]) == {5}
+
+
+def test_granular_and_interfoam_agree_within_one_percent(runs: dict) -> None:
+    granular, reference = runs["granular 5 mm"][1], runs["interFoam 5 mm"][1]
+    assert granular.at_rest and reference.at_rest
+    assert granular.runout_m == pytest.approx(reference.runout_m, rel=0.01)
+    assert granular.final_height_m == pytest.approx(reference.final_height_m, rel=0.01)
+    assert abs(granular.grain_volume_error) < 1e-4
+
+
+def test_the_profile_says_where_a_step_goes(runs: dict) -> None:
+    case = runs["granular 5 mm"][0]
+    steps = files.step_work(case / "log.granularInterFoam")
+    sections = {"alpha", "viscosity", "momentum", "pressure", "pressureSolve", "other"}
+    assert all(set(step.profile) == sections for step in steps[:-1])
+    total = sum(sum(step.profile.values()) for step in steps)
+    # The sections add up to the solver's own CPU time (what is outside them: start-up, reading).
+    cpu = files.solver_cost(case / "log.granularInterFoam").cpu_time_s
+    assert 0.5 * cpu < total <= 1.05 * cpu
+
+
+def test_allrun_runs_the_solver_the_case_names(tmp_path: Path, library: Path) -> None:
+    """Allrun with plain OpenFOAM: it finds granularInterFoam and libfoampile.so by name, in the
+    build below the cache it is pointed at (here through FOAMPILE_NATIVE, as on a cluster node
+    with another home), and runs a few steps."""
+    case = tmp_path / "allrun"
+    write_case(load_scene(preset="case-i", overrides=["numerics.cell_size=0.01", "numerics.end_time=0.02"]),
+               case, library)
+    env = {key: value for key, value in tool_env(case).items() if key not in ("PATH", "LD_LIBRARY_PATH")}
+    env.update(PATH="/usr/bin:/bin", HOME=str(tmp_path / "another-home"), FOAMPILE_NATIVE=str(library.parent))
+    env.pop("FOAMPILE_CACHE", None)
+    done = subprocess.run(["sh", str(case / "Allrun")], env=env, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr + (case / "log.granularInterFoam").read_text()[-2000:]
+    steps = files.step_work(case / "log.granularInterFoam")
+    assert len(steps) > 3 and all(step.count("p_rgh") == 2 for step in steps[:-1])
+    assert "coupling: granular" in (case / "log.granularInterFoam").read_text()
