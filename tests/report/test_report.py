@@ -326,13 +326,17 @@ def test_a_measurement_of_no_deposit_is_one_line_and_leaves_no_folder(friction_s
     assert "runout vs experiment" in (out / "index.html").read_text()
 
 
-def test_a_report_that_fails_half_way_leaves_no_half_folder(friction_sweep: Path, tmp_path: Path,
-                                                              monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_report_that_fails_half_way_leaves_no_half_folder(friction_sweep: Path, friction_report: Path,
+                                                              tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     import foampile.report.page as page
     from foampile.errors import FoampileError
     from foampile.report import write_report
 
     out = tmp_path / "r"
+    shutil.copytree(friction_report, out)  # an earlier report, with a file of the user's in it
+    (out / "my-notes.txt").write_text("keep")
+    before = (out / "index.html").read_bytes()
+    written = (out / "index.html").stat().st_mtime_ns  # copytree keeps the fixture's
 
     def fails(*args: object, **kwargs: object) -> str:
         raise FoampileError("a figure failed")
@@ -340,12 +344,11 @@ def test_a_report_that_fails_half_way_leaves_no_half_folder(friction_sweep: Path
     monkeypatch.setattr(page, "plot_history", fails)  # after the first figures are written
     with pytest.raises(FoampileError):
         write_report([friction_sweep], out, report=lambda m: None)
-    assert not out.exists() and not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+    assert (out / "index.html").read_bytes() == before, "the earlier report is left whole"
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")], "no half folder beside it"
     monkeypatch.undo()
-    write_report([friction_sweep], out, report=lambda m: None)  # the retry is not blocked
-    (out / "my-notes.txt").write_text("keep")
-    write_report([friction_sweep], out, report=lambda m: None)  # a second report in its place keeps the user's file
-    assert (out / "index.html").is_file() and (out / "my-notes.txt").read_text() == "keep"
+    write_report([friction_sweep], out, report=lambda m: None)  # put in its place, the user's file kept
+    assert (out / "index.html").stat().st_mtime_ns != written and (out / "my-notes.txt").read_text() == "keep"
 
 
 def screenshot(index: Path, tmp_path: Path, name: str) -> np.ndarray:
