@@ -13,12 +13,15 @@ import math
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
+from typing import get_args
 
 import numpy as np
 
 from ..errors import ConfigError, FoampileError, FoampileWarning
 from .geometry import estimate_runout
-from .schema import AUTO, Experiment, Pile, Scene
+from .schema import AUTO, Experiment, GeometryKind, Pile, Scene
+
+GEOMETRY_KINDS: tuple[str, ...] = get_args(GeometryKind)
 
 
 @dataclass(frozen=True)
@@ -29,9 +32,13 @@ class MeasuredProfile:
     h: np.ndarray
     citation: str  # from the CSV's "# citation:" line; "" if it has none
     path: Path
+    # The kind of scene it was measured in (plane, axisymmetric, slot), from a "# kind:" line;
+    # None when the CSV does not say. A fit refuses to compare it with a scene of another kind.
+    kind: str | None = None
 
 
 CITATION_PREFIX = "citation:"
+KIND_PREFIX = "kind:"
 REQUIRED_COLUMNS = ("x_m", "h_m")
 DECIMAL_POINT = "write numbers with a decimal point (0.05, not 0,05)"
 
@@ -52,6 +59,7 @@ def read_profile_csv(path: Path, pile: Pile | None = None) -> MeasuredProfile:
         raise FoampileError(f"experiment profile {path} cannot be read: {error}") from None
 
     citation = ""
+    kind: str | None = None
     rows: list[tuple[int, list[str]]] = []
     for number, line in enumerate(text.splitlines(), start=1):
         stripped = line.strip()
@@ -61,6 +69,11 @@ def read_profile_csv(path: Path, pile: Pile | None = None) -> MeasuredProfile:
             comment = stripped.lstrip("#").strip()
             if comment.lower().startswith(CITATION_PREFIX):
                 citation = comment[len(CITATION_PREFIX):].strip()
+            elif comment.lower().startswith(KIND_PREFIX):
+                kind = comment[len(KIND_PREFIX):].strip()
+                if kind not in GEOMETRY_KINDS:
+                    raise FoampileError(f"experiment profile {path}, line {number}: kind {kind!r} is not allowed:"
+                                        f" choose one of {', '.join(GEOMETRY_KINDS)}")
             continue
         rows.append((number, next(csv.reader([stripped]))))
     if not rows:
@@ -97,7 +110,7 @@ def read_profile_csv(path: Path, pile: Pile | None = None) -> MeasuredProfile:
         h.append(hv)
     if len(x) < 2:
         raise FoampileError(f"experiment profile {path}: needs at least two rows of data")
-    profile = MeasuredProfile(np.array(x), np.array(h), citation, path)
+    profile = MeasuredProfile(np.array(x), np.array(h), citation, path, kind)
     if pile is not None:
         check_units(profile, pile)
     return profile
@@ -133,6 +146,16 @@ def check_units(profile: MeasuredProfile, pile: Pile) -> None:
             )
 
 
+def check_kind(profile: MeasuredProfile, scene: Scene) -> None:
+    """Refuse a profile measured in another kind of scene (its ``# kind:`` line) than ``scene``'s:
+    a radius r is not a distance x from a back wall, nor a slot's deposit a wide channel's."""
+    if profile.kind is not None and profile.kind != scene.geometry.kind:
+        raise ConfigError(
+            f"experiment profile {profile.path} was measured in a {profile.kind} scene (its '# kind:' line):"
+            f" allowed only with geometry.kind = {profile.kind} (this scene is {scene.geometry.kind})"
+        )
+
+
 def has_measurement(spec: Experiment) -> bool:
     """Whether the scene's ``[experiment]`` says anything at all."""
     return bool(spec.profile) or spec.runout != AUTO or spec.final_height != AUTO
@@ -147,6 +170,8 @@ def check_experiment(scene: Scene) -> None:
         profile = read_profile_csv(Path(spec.profile), scene.pile) if spec.profile else None
     except FoampileError as error:
         raise ConfigError(f"experiment.profile: {error}") from None
+    if profile is not None:
+        check_kind(profile, scene)
     if not (spec.citation or (profile.citation if profile else "")):
         raise ConfigError(
             "experiment: a measurement needs a citation: set experiment.citation, or put a"

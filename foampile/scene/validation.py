@@ -253,6 +253,29 @@ def key_infos() -> list[KeyInfo]:
     return rows
 
 
+def key_type(key: str) -> str | None:
+    """What a leaf key holds: "number", "whole number", "true/false", "text" or "choice" (one of a
+    few words); a number that may also be "auto" is a number. None for a key that does not exist."""
+    cls: Any = Scene
+    *sections, leaf = key.split(".")
+    for part in sections:
+        tp = get_type_hints(cls).get(part)
+        if not _is_section(tp):
+            return None
+        cls = tp
+    tp = get_type_hints(cls).get(leaf)
+    if tp is None or _is_section(tp):
+        return None
+    if get_origin(tp) is Literal:
+        return "choice"
+    if tp is bool:
+        return "true/false"
+    numbers = [t for t in (get_args(tp) or (tp,)) if t in (int, float)]
+    if numbers:
+        return "whole number" if numbers == [int] else "number"
+    return "text"
+
+
 def describe_keys() -> list[tuple[str, str, str, str]]:
     """(key, default, unit and range, meaning) for every leaf key: the scene format's documentation."""
     rows = []
