@@ -16,7 +16,7 @@ import numpy as np
 
 from ..case import is_case, read_case
 from ..errors import FoampileError
-from ..results import POST_DIR, Measurement, Summary, measurement_for, measurement_from_csv, read_summary
+from ..results import POST_DIR, Measurement, Summary, measurement_for, measurement_from_csv, read_post_table, read_summary
 from ..run import Status, read_run_record
 from ..scene import ResolvedScene, Scene, scene_to_dict
 from ..studies import ASPECT_RATIO, CASE_STATUS_FILE, RESULTS_FILE, SweepPlan, is_sweep, read_plan
@@ -175,29 +175,6 @@ def _label(run: Run, varied: Sequence[str]) -> str:
     return ", ".join(parts)
 
 
-def _table(path: Path) -> np.ndarray:
-    """A CSV that post wrote, as numbers; one clear line if it is not what post writes."""
-    try:
-        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    except (OSError, ValueError, UnicodeDecodeError) as error:
-        raise FoampileError(f"{path} is damaged ({str(error).splitlines()[0][:80]}): run `foampile post` again") from None
-    if not data.size:
-        raise FoampileError(f"{path} holds no rows: run `foampile post` again")
-    return data
-
-
-def read_profiles_csv(case_dir: Path) -> dict[float, tuple[np.ndarray, np.ndarray]]:
-    """``post/profiles.csv`` as {time: (x, h)}."""
-    data = _table(case_dir / POST_DIR / "profiles.csv")
-    if data.shape[1] != 3:
-        raise FoampileError(f"{case_dir / POST_DIR / 'profiles.csv'} has {data.shape[1]} columns, not time_s, x_m, h_m")
-    out = {}
-    for t in np.unique(data[:, 0]):
-        rows = data[data[:, 0] == t]
-        out[float(t)] = (rows[:, 1], rows[:, 2])
-    return out
-
-
 def read_history_csv(case_dir: Path) -> dict[str, np.ndarray] | None:
     """``post/history.csv`` by column, or None if the run recorded no history."""
     path = case_dir / POST_DIR / "history.csv"
@@ -205,7 +182,7 @@ def read_history_csv(case_dir: Path) -> dict[str, np.ndarray] | None:
         return None
     with open(path, errors="replace") as stream:
         names = stream.readline().strip().split(",")
-    data = _table(path)
+    data = read_post_table(path)
     needed = {"time_s", "kinetic_energy_J_per_m", "front_m"}
     if data.shape[1] != len(names) or not needed <= set(names):
         raise FoampileError(f"{path} is not the table post writes (columns {', '.join(names)}): run `foampile post` again")

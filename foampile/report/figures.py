@@ -13,13 +13,24 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from ..results import Measurement
+from ..results import Measurement, read_profiles_csv
 from ..results.figures import CM, pyplot
 from ..run import Status
 from ..scene import GRAVITY, fit_power_law, fit_prefactor, law
-from .collection import Collection, Run, read_history_csv, read_profiles_csv, scene_dict, scene_value
+from .collection import Collection, Run, read_history_csv, scene_dict, scene_value
 
 DPI = 110
+
+
+@dataclass
+class Figure:
+    """One figure of the page: its PNG, title and caption."""
+
+    file: str
+    title: str
+    caption: str
+    # A table shown under the figure (a study's cost and error of each setting, a fit's runs), header first.
+    table: list[list[str]] | None = None
 
 
 def save_figure(fig: Any, path: Path) -> str:
