@@ -62,6 +62,15 @@ def scene_keys() -> set[str]:
     return {row[0] for row in describe_keys()}
 
 
+def require_known_key(key: str, option: str, extra: Sequence[str] = ()) -> None:
+    """Refuse a key that is not a scene key (nor one of ``extra``), naming the closest one."""
+    known = scene_keys() | set(extra)
+    if key not in known:
+        close = difflib.get_close_matches(key, sorted(known), n=1)
+        hint = f" (did you mean {close[0]}?)" if close else " (see `foampile keys`)"
+        raise ConfigError(f"{option} {key}: unknown key{hint}")
+
+
 def parse_vary(text: str) -> Axis:
     """``"grains.friction_angle=30,34,38.75"`` -> Axis; each value is a TOML value, as ``--set`` takes."""
     key, sep, raw = text.partition("=")
@@ -69,11 +78,7 @@ def parse_vary(text: str) -> Axis:
     labels = tuple(v.strip() for v in raw.split(","))
     if not sep or not key or not raw.strip() or any(not v for v in labels):
         raise ConfigError(f"--vary {text!r}: expected KEY=V1,V2,..., e.g. grains.friction_angle=30,34,38.75")
-    known = scene_keys() | {ASPECT_RATIO}
-    if key not in known:
-        close = difflib.get_close_matches(key, sorted(known), n=1)
-        hint = f" (did you mean {close[0]}?)" if close else " (see `foampile keys`)"
-        raise ConfigError(f"--vary {key}: unknown key{hint}")
+    require_known_key(key, "--vary", extra=(ASPECT_RATIO,))
     values = tuple(parse_override(f"{key}={label}")[1] for label in labels)
     # Equal as values, not only as text: 30, 30.0 and 3e1 would make three identical cases.
     for i, value in enumerate(values):

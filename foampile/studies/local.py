@@ -83,7 +83,7 @@ def run_sweep(
     report(f"{len(ready)} case(s) to run in {out_dir}, {min(jobs, max(1, len(ready)))} at a time"
            + (f" on {ranks} ranks each" if ranks > 1 else "")
            + (f"; {len(invalid)} invalid" if invalid else ""))
-    _run_concurrently(ready, jobs, retry, ranks, results, save, report)
+    run_concurrently(ready, jobs, retry, ranks, results, save, report)
     return [results[n] for n in order]
 
 
@@ -91,7 +91,7 @@ def _raise_interrupt(signum: int, frame: Any) -> None:
     raise KeyboardInterrupt
 
 
-def _run_concurrently(
+def run_concurrently(
     ready: list[tuple[Point, Path]],
     jobs: int,
     retry: bool,

@@ -15,8 +15,9 @@ import shlex
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable, Sequence
 
 from ..errors import FoampileError
 from ..run import Status
@@ -36,12 +37,15 @@ def write_array_job(
     partition: str | None = None,
     python: str = sys.executable,
     retry: bool = False,
+    indices: Sequence[int] | None = None,
 ) -> Path:
-    """``OUT_DIR/sweep.sbatch``: an array job over the sweep's cases, ``ranks`` cores per task."""
+    """``OUT_DIR/sweep.sbatch``: an array job over the sweep's cases (those of ``indices`` only, if
+    given: a fit submits each batch of new values), ``ranks`` cores per task."""
     out_dir = Path(out_dir).resolve()
     cases = read_plan(out_dir).cases
     if not cases:
         raise FoampileError(f"{out_dir}: the sweep has no cases to submit")
+    array = f"0-{len(cases) - 1}" if indices is None else ",".join(str(i) for i in indices)
     (out_dir / SLURM_LOG_DIR).mkdir(exist_ok=True)
     task = [python, "-m", "foampile", "sweep-task", str(out_dir), "$SLURM_ARRAY_TASK_ID"]
     if ranks > 1:
@@ -53,7 +57,7 @@ def write_array_job(
         f"# foampile sweep of {len(cases)} cases in {out_dir}: one array task per case (run + post).",
         "# Submit with `sbatch sweep.sbatch`; when the tasks are done, `foampile gather` builds sweep.csv.",
         f"#SBATCH --job-name=foampile-{out_dir.name}"[:80],
-        f"#SBATCH --array=0-{len(cases) - 1}",
+        f"#SBATCH --array={array}",
         "#SBATCH --ntasks=1",
         f"#SBATCH --cpus-per-task={ranks}",
         f"#SBATCH --time={time_limit}",
@@ -79,6 +83,48 @@ def submit(script: Path) -> str:
     if result.returncode != 0:
         raise FoampileError(f"sbatch refused {script}: {result.stderr.strip() or result.stdout.strip()}")
     return result.stdout.strip().split(";")[0]
+
+
+def job_in_queue(job: str) -> bool:
+    """Whether the job still has tasks pending or running (``squeue`` lists it)."""
+    result = subprocess.run(["squeue", "-h", "-j", job, "-o", "%i"], capture_output=True, text=True)
+    # squeue refuses a job id it has already forgotten: that job is not in the queue either.
+    return result.returncode == 0 and bool(result.stdout.strip())
+
+
+def cancel(job: str) -> None:
+    """``scancel`` the job: its tasks' runners stop their solvers, as on Ctrl-C."""
+    subprocess.run(["scancel", job], capture_output=True, text=True)
+
+
+def wait_for_tasks(job: str, case_dirs: Sequence[Path], *, poll_s: float = 5.0,
+                   report: Callable[[str], None] = print) -> None:
+    """Wait until every case has its worker's outcome; an error if the job leaves the queue first.
+
+    On Ctrl-C the job is cancelled, so no task runs on in a case the next command will use.
+    """
+    started = time.monotonic()
+    last_said = started
+    try:
+        while True:
+            left = [c for c in case_dirs if not (Path(c) / CASE_STATUS_FILE).is_file()]
+            if not left:
+                return
+            if not job_in_queue(job):
+                time.sleep(poll_s)  # a task's last write may reach this node a moment after it leaves the queue
+                left = [c for c in case_dirs if not (Path(c) / CASE_STATUS_FILE).is_file()]
+                if left:
+                    raise FoampileError(f"Slurm job {job} ended without finishing {Path(left[0]).name}"
+                                        f" (and {len(left) - 1} more): see {Path(left[0]).parent / SLURM_LOG_DIR}")
+                return
+            if time.monotonic() - last_said >= 60:
+                last_said = time.monotonic()
+                report(f"Slurm job {job}: {len(case_dirs) - len(left)}/{len(case_dirs)} done after"
+                       f" {last_said - started:.0f} s")
+            time.sleep(poll_s)
+    except KeyboardInterrupt:
+        cancel(job)
+        raise
 
 
 def run_array_task(out_dir: Path, index: int, *, ranks: int = 1, retry: bool = False) -> dict[str, Any]:
