@@ -252,6 +252,24 @@ def cmd_gather(args: argparse.Namespace) -> int:
     return sweep_exit_code(results)
 
 
+def cmd_fit(args: argparse.Namespace) -> int:
+    """The scene keys whose runs best reproduce measured deposits; fit.json, fit.csv, fit.png in OUT_DIR."""
+    from .studies import CommandLine, Execution, SlurmOptions, format_fit, request_from, run_fit
+
+    options = CommandLine(
+        config=Path(args.config) if args.config else None, preset=args.preset, sets=tuple(args.set),
+        experiment=args.experiment, citation=args.citation, targets=tuple(args.target), uncertainty=args.uncertainty,
+        vary=tuple(args.vary), tolerances=tuple(args.tolerance), measure=args.measure, max_runs=args.max_runs,
+        coarse=args.coarse, predict=tuple(args.predict),
+    )
+    execution = Execution(args.jobs, args.np, args.retry, args.force,
+                          SlurmOptions(args.partition, args.time_limit) if args.slurm else None)
+    record = run_fit(request_from(options), Path(args.out_dir), execution, report=lambda m: say(f"fit: {m}"))
+    say(format_fit(record, Path(args.out_dir)))
+    say(f"next: foampile report {args.out_dir} -o {Path(args.out_dir) / 'report'}")
+    return 0
+
+
 def cmd_report(args: argparse.Namespace) -> int:
     """An HTML report with PNG figures of one or more cases or sweeps."""
     from .report import write_report
@@ -291,12 +309,15 @@ EXAMPLES = {
               "foampile study --preset mui-slot --cell-sizes 0.005 --vary geometry.slot_model=resolved,wall_friction runs/slot"],
     "sweep": ["foampile sweep --preset case-i --vary grains.friction_angle=30,34,38 runs/phi",
               "foampile sweep --preset case-i --vary pile.aspect_ratio=0.5,1,2 --dry-run runs/aspect"],
+    "fit": ["foampile fit --preset case-ii --experiment deposit.csv --vary grains.friction_angle=28:42 runs/fit",
+            "foampile fit --preset case-i --target runout_m=0.315 --vary grains.friction_angle=25:45 runs/fit-i",
+            "foampile fit fit.toml runs/fit-joint   (several experiments, each with its scene: docs/fit.md)"],
     "report": ["foampile report runs/case-i -o runs/case-i/report", "foampile report runs/phi -o runs/phi/report"],
     "sweep-task": ["foampile sweep-task runs/phi 0   (what OUT_DIR/sweep.sbatch runs)"],
     "gather": ["foampile gather runs/phi"],
     "keys": ["foampile keys", "foampile keys grains", "foampile keys --json"],
 }
-NEEDS_ARGUMENTS = ("setup", "run", "post", "study", "sweep", "report", "sweep-task", "gather")
+NEEDS_ARGUMENTS = ("setup", "run", "post", "study", "sweep", "fit", "report", "sweep-task", "gather")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -390,6 +411,37 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--time-limit", default="02:00:00", help="with --slurm: each task's time limit (default 02:00:00)")
     p.add_argument("--dry-run", action="store_true", help="list the cases and their overrides, run nothing")
     p.add_argument("out_dir", help="the sweep folder: one case folder per point, sweep.csv, sweep.json")
+
+    p = add("fit", cmd_fit, "search one or two scene keys for the values that best reproduce measured deposits")
+    _add_scene_arguments(p)
+    p.add_argument("--vary", action="append", default=[], metavar="KEY=LOW:HIGH",
+                   help="a key to fit and its bounds, e.g. grains.friction_angle=28:42 (once or twice)")
+    p.add_argument("--experiment", type=Path, default=None, metavar="CSV",
+                   help="the measured deposit: x_m,h_m in metres (docs/reports.md)")
+    p.add_argument("--citation", default="", help="where the measurement comes from (else the CSV's # citation line)")
+    p.add_argument("--target", action="append", default=[], metavar="KEY=VALUE",
+                   help="a measured summary quantity, e.g. runout_m=0.315 (repeatable)")
+    p.add_argument("--uncertainty", type=_positive, default=None, metavar="FRACTION",
+                   help="the measurement's uncertainty, in the misfit's units (e.g. 0.02): the intervals' threshold")
+    p.add_argument("--measure", choices=["profile", "runout", "height", "runout+height", "targets"], default=None,
+                   help="what to match (default: the profile if there is one, else the targets)")
+    p.add_argument("--tolerance", action="append", default=[], metavar="KEY=VALUE",
+                   help="stop when the key is known to this (default 0.25 deg for an angle, else 1 %% of the bounds' middle)")
+    p.add_argument("--max-runs", type=_whole(1), default=None, metavar="N", help="the run budget (default 12)")
+    p.add_argument("--coarse", type=_whole(2, 20), default=None, metavar="N",
+                   help="one key: points of the first, concurrent sweep (default 4; two keys start from 5)")
+    p.add_argument("--predict", action="append", default=[], metavar="SCENE",
+                   help="a scene file or preset to run with the fitted values (repeatable)")
+    p.add_argument("--jobs", type=_whole(1), default=None, metavar="N",
+                   help="cases run at a time, each serial (default: one per core)")
+    p.add_argument("--np", type=_ranks, default=1, metavar="N", help="MPI ranks per case (default 1)")
+    p.add_argument("--retry", action="store_true", help="run values whose earlier run failed again")
+    p.add_argument("--force", action="store_true", help="re-render case folders that hold another scene")
+    p.add_argument("--slurm", action="store_true",
+                   help="run each batch of values as a Slurm array job, and wait for it")
+    p.add_argument("--partition", default=None, help="with --slurm: the Slurm partition")
+    p.add_argument("--time-limit", default="02:00:00", help="with --slurm: each task's time limit (default 02:00:00)")
+    p.add_argument("out_dir", help="the fit's folder (a sweep folder): a case per value, fit.json, fit.csv, fit.png")
 
     p = add("report", cmd_report, "write an HTML report (PNG figures beside it) of cases or sweeps")
     p.add_argument("dirs", nargs="+", metavar="DIR", help="a case folder or a sweep folder (several are overlaid)")

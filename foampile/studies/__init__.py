@@ -2,9 +2,9 @@
 
 Owns the grid of a sweep (``grid``: ``--vary`` axes, the aspect-ratio key), the sweep folder and
 its ``sweep.json`` (``plan``), one case's worker (``worker``), ``sweep.csv`` (``table``), running
-on this machine (``local``) or as a Slurm array job (``slurm``), and the speed-accuracy study
-(``speed_accuracy``, with its pure measures in ``accuracy`` and its chart in ``chart``). Imports
-every layer below it; nothing below imports it.
+on this machine (``local``) or as a Slurm array job (``slurm``), the speed-accuracy study
+(``speed_accuracy``, with its pure measures in ``accuracy`` and its chart in ``chart``) and the fit
+of scene keys to measured deposits (``fit``). Imports every layer below it; nothing below imports it.
 """
 
 from .grid import ASPECT_RATIO, Axis, Base, Point, build_grid, parse_vary, pile_for_aspect_ratio
@@ -14,10 +14,12 @@ from .accuracy import setting_label
 from .speed_accuracy import STUDY_CSV, STUDY_JSON, STUDY_PNG, Setting, run_study, settings_grid
 from .table import RESULTS_FILE, format_result
 from .worker import CASE_STATUS_FILE, CaseResult
+from .fit import CommandLine, Execution, FitRecord, SlurmOptions, format_fit, is_fit, read_fit, request_from, run_fit
 
 __all__ = [
     "ASPECT_RATIO", "CASE_STATUS_FILE", "RESULTS_FILE", "STUDY_CSV", "STUDY_JSON", "STUDY_PNG", "SWEEP_FILE", "Axis", "Base",
-    "CaseResult", "Point", "Setting", "SweepPlan", "build_grid", "default_jobs", "format_result", "is_sweep",
+    "CaseResult", "CommandLine", "Execution", "FitRecord", "Point", "Setting", "SlurmOptions", "SweepPlan", "build_grid",
+    "default_jobs", "format_fit", "format_result", "is_fit", "is_sweep", "read_fit", "request_from", "run_fit",
     "parse_vary", "pile_for_aspect_ratio", "plan_sweep", "read_plan", "run_study", "run_sweep", "setting_label", "settings_grid",
     "sweep_exit_code",
 ]

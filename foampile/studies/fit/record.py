@@ -1,0 +1,147 @@
+"""``fit.json`` and ``fit.csv``: what a fit found and every evaluation it made (docs/fit.md).
+
+``fit.json`` is rewritten after every batch of runs (marked ``"finished": false`` until the search
+ends), so an interrupted fit still shows how far it got; ``read_fit`` reads it back for the report.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Sequence
+
+from ...atomic import write_atomically, write_json
+from ...errors import FoampileError
+from .evaluate import Evaluation
+
+FIT_JSON = "fit.json"
+FIT_CSV = "fit.csv"
+FIT_PNG = "fit.png"
+DEPOSIT_PNG = "fit_deposit.png"
+PREDICT_DIR = "predict"
+FORMAT = 1
+
+
+@dataclass
+class FitRecord:
+    """What fit.json holds. Values are the keys' (in their units); misfits are fractions."""
+
+    command: str
+    date: str
+    keys: list[dict[str, Any]]  # key, low, high, tolerance, resolution, unit
+    measure: str
+    experiments: list[dict[str, Any]]  # name, scene, citation, profile, targets, weight, uncertainty
+    best: dict[str, float]
+    misfit: float
+    best_cases: list[str]
+    interval: dict[str, list[float]]
+    interval_open: dict[str, list[bool]]
+    threshold: dict[str, Any]  # misfit, from
+    runs: int  # evaluations (distinct values); each ran every experiment's scene once
+    cases_run: int
+    runs_this_time: int
+    max_runs: int
+    stopped: str  # tolerance, max_runs (or running, until the search ends)
+    at_bound: list[str]
+    wall_time_s: float  # this command's, from its start
+    runs_elapsed_s: float  # every case's setup-to-post time, summed (whenever it ran)
+    solver_wall_time_s: float
+    finished: bool
+    evaluations: list[dict[str, Any]] = field(default_factory=list)
+    predictions: list[dict[str, Any]] = field(default_factory=list)
+    format: int = FORMAT
+
+    def write(self, out_dir: Path) -> None:
+        write_json(Path(out_dir) / FIT_JSON, asdict(self))
+
+
+def evaluations_json(evaluations: Sequence[Evaluation]) -> list[dict[str, Any]]:
+    return [asdict(e) for e in evaluations]
+
+
+def write_fit_csv(path: Path, keys: Sequence[str], evaluations: Sequence[Evaluation]) -> None:
+    """One row per case: its value, the fit's misfit there, and its experiment's own numbers."""
+    columns = ["index", "stage", *keys, "misfit", "experiment", "experiment_misfit", "profile_l1", "runout_error",
+               "final_height_error", "runout_m", "final_height_m", "wall_time_s", "elapsed_s", "case"]
+
+    def number(value: float | None) -> str:
+        return "" if value is None else repr(value)
+
+    def write(partial: Path) -> None:
+        with open(partial, "w", newline="") as stream:
+            writer = csv.writer(stream)
+            writer.writerow(columns)
+            for e in evaluations:
+                for c in e.cases:
+                    writer.writerow([e.index, e.stage, *(repr(e.values[k]) for k in keys), repr(e.misfit), c.experiment,
+                                     repr(c.misfit), number(c.profile_l1), number(c.errors.get("runout_m")),
+                                     number(c.errors.get("final_height_m")), repr(c.runout_m), repr(c.final_height_m),
+                                     number(c.wall_time_s), number(c.elapsed_s), c.case])
+
+    write_atomically(path, write)
+
+
+def is_fit(folder: Path) -> bool:
+    return (Path(folder) / FIT_JSON).is_file()
+
+
+def read_fit(out_dir: Path) -> FitRecord:
+    path = Path(out_dir) / FIT_JSON
+    fix = "run the same `foampile fit` again to rewrite it"
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError, UnicodeDecodeError) as error:
+        raise FoampileError(f"{path} cannot be read ({str(error).splitlines()[0][:80]}): {fix}") from None
+    try:
+        record = FitRecord(**data)
+    except TypeError as error:
+        raise FoampileError(f"{path} is damaged or not a fit's record ({error}): {fix}") from None
+    if record.format != FORMAT:
+        raise FoampileError(f"{path} is of another format ({record.format!r}; this foampile reads {FORMAT}): {fix}")
+    if not _well_formed(record):
+        raise FoampileError(f"{path} is damaged (an entry has the wrong type): {fix}")
+    return record
+
+
+def _well_formed(record: FitRecord) -> bool:
+    """Whether the entries the report indexes into have the types the fit writes."""
+    def number(v: Any) -> bool:
+        return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+    keys_ok = isinstance(record.keys, list) and all(
+        isinstance(k, dict) and isinstance(k.get("key"), str) and all(number(k.get(f)) for f in ("low", "high"))
+        for k in record.keys)
+    names = [k["key"] for k in record.keys] if keys_ok else []
+    return (
+        keys_ok and bool(names)
+        and isinstance(record.best, dict) and all(number(record.best.get(n)) for n in names)
+        and isinstance(record.interval, dict)
+        and all(isinstance(record.interval.get(n), list) and len(record.interval[n]) == 2
+                and all(number(v) for v in record.interval[n]) for n in names)
+        and number(record.misfit) and isinstance(record.runs, int) and isinstance(record.stopped, str)
+        and isinstance(record.command, str) and isinstance(record.threshold, dict)
+        and number(record.threshold.get("misfit"))
+        and isinstance(record.evaluations, list)
+        and all(isinstance(e, dict) and number(e.get("misfit")) and isinstance(e.get("values"), dict)
+                and all(number(e["values"].get(n)) for n in names) and isinstance(e.get("cases"), list)
+                for e in record.evaluations)
+        and isinstance(record.predictions, list) and all(isinstance(p, dict) for p in record.predictions)
+        and isinstance(record.best_cases, list) and all(isinstance(c, str) for c in record.best_cases)
+    )
+
+
+def format_fit(record: FitRecord, out_dir: Path) -> str:
+    """The fit's answer in one line: the best values with their intervals, the misfit, the cost."""
+    parts = []
+    for key in record.keys:
+        name, unit = key["key"], f" {key['unit']}" if key.get("unit") else ""
+        low, high = record.interval[name]
+        opened = record.interval_open.get(name, [False, False])
+        shown = f"{'<=' if opened[0] else ''}{low:.4g} to {'>=' if opened[1] else ''}{high:.4g}"
+        parts.append(f"{name} = {record.best[name]:g}{unit} (interval {shown})")
+    stopped = {"tolerance": "tolerance reached", "max_runs": "run budget spent"}.get(record.stopped, record.stopped)
+    bound = f"; at the bound of {', '.join(record.at_bound)}: widen --vary" if record.at_bound else ""
+    return (f"fit: {', '.join(parts)}, misfit {record.misfit:.4g} ({record.measure}), {record.runs} runs"
+            f" ({record.runs_this_time} now; {stopped}{bound}), {record.wall_time_s:.0f} s -> {Path(out_dir) / FIT_JSON}")

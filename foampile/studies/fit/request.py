@@ -1,0 +1,218 @@
+"""What a fit is asked, as given: the command line's options or a fit file, not yet checked against scenes.
+
+A fit file (``foampile fit fit.toml OUT_DIR``) holds a ``[fit]`` table and one ``[[experiment]]``
+table per measurement, each with its own scene; its format is in docs/fit.md. The command line is
+the same request with one experiment. ``spec.build_spec`` checks either against the scenes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, Mapping
+
+from ...errors import ConfigError
+from ...scene import read_toml
+
+FIT_TABLE = "fit"
+EXPERIMENT_TABLE = "experiment"
+
+
+@dataclass(frozen=True)
+class ExperimentEntry:
+    """One measurement and the scene it was made on."""
+
+    name: str = ""  # "" for the scene's own name
+    config: Path | None = None
+    preset: str | None = None
+    sets: tuple[str, ...] = ()
+    profile: Path | None = None  # a CSV given to the fit (the scene's own [experiment] otherwise)
+    citation: str = ""
+    targets: tuple[str, ...] = ()  # KEY=VALUE, KEY a summary quantity
+    weight: float = 1.0
+    uncertainty: float | None = None
+    kind: str | None = None  # the kind of scene the measurement was made in, when stated
+
+
+@dataclass(frozen=True)
+class FitRequest:
+    """Everything a fit is asked, as strings and paths; ``--set`` applies to every experiment's scene."""
+
+    experiments: tuple[ExperimentEntry, ...]
+    vary: tuple[str, ...] = ()  # KEY=LOW:HIGH
+    tolerances: tuple[str, ...] = ()  # KEY=VALUE
+    measure: str | None = None
+    max_runs: int | None = None
+    coarse: int | None = None
+    sets: tuple[str, ...] = ()
+    predict: tuple[str, ...] = ()  # scene files or preset names
+    fit_file: Path | None = None
+    # The options that made this request, as `foampile fit` takes them (for the record and the report).
+    options: tuple[str, ...] = ()
+
+
+def is_fit_file(path: Path) -> bool:
+    """Whether a TOML file is a fit file (a ``[fit]`` table) rather than a scene."""
+    path = Path(path)
+    return path.suffix == ".toml" and path.is_file() and FIT_TABLE in read_toml(path)
+
+
+def _strings(where: str, value: Any) -> tuple[str, ...]:
+    if isinstance(value, str):
+        value = [value]
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise ConfigError(f"{where} must be a list of strings, e.g. [\"grains.friction_angle=28:42\"]")
+    return tuple(value)
+
+
+def _number(where: str, value: Any, *, positive: bool = False, whole: bool = False) -> float:
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    if ok and whole:
+        ok = float(value).is_integer()
+    if ok and positive:
+        ok = value > 0
+    if not ok:
+        kind = "a whole number" if whole else "a number"
+        raise ConfigError(f"{where} = {value!r} is not allowed: give {kind}{' > 0' if positive else ''}")
+    return float(value)
+
+
+def _check_keys(where: str, table: Mapping[str, Any], known: tuple[str, ...]) -> None:
+    unknown = [k for k in table if k not in known]
+    if unknown:
+        shown = unknown[0] if str(unknown[0]).isidentifier() else repr(unknown[0])
+        raise ConfigError(f"{where}: unknown key {shown} (known: {', '.join(known)})")
+
+
+_FIT_KEYS = ("vary", "tolerance", "measure", "max_runs", "coarse", "set", "predict")
+_EXPERIMENT_KEYS = ("name", "scene", "preset", "set", "profile", "citation", "target", "weight", "uncertainty", "kind")
+
+
+def _experiment(path: Path, index: int, table: Any) -> ExperimentEntry:
+    where = f"{path}: [[experiment]] {index + 1}"
+    if not isinstance(table, Mapping):
+        raise ConfigError(f"{where} must be a table")
+    _check_keys(where, table, _EXPERIMENT_KEYS)
+    folder = path.resolve().parent
+    scene, preset = table.get("scene"), table.get("preset")
+    if (scene is None) == (preset is None) or not isinstance(scene or preset, str):
+        raise ConfigError(f"{where}: give scene = \"FILE.toml\" or preset = \"NAME\", one of the two")
+    profile = table.get("profile")
+    if profile is not None and not isinstance(profile, str):
+        raise ConfigError(f"{where}: profile must be the path of a CSV")
+    for text in ("name", "citation", "kind"):
+        if text in table and not isinstance(table[text], str):
+            raise ConfigError(f"{where}: {text} must be text")
+    return ExperimentEntry(
+        name=table.get("name", ""),
+        config=(folder / scene) if scene else None,
+        preset=preset,
+        sets=_strings(f"{where}: set", table.get("set", [])),
+        profile=(folder / profile) if profile else None,
+        citation=table.get("citation", ""),
+        targets=_strings(f"{where}: target", table.get("target", [])),
+        weight=_number(f"{where}: weight", table.get("weight", 1.0), positive=True),
+        uncertainty=(_number(f"{where}: uncertainty", table["uncertainty"], positive=True)
+                     if "uncertainty" in table else None),
+        kind=table.get("kind"),
+    )
+
+
+def read_fit_file(path: Path) -> FitRequest:
+    """A fit file as a request; paths in it are relative to its folder."""
+    path = Path(path)
+    data = read_toml(path)
+    _check_keys(str(path), data, (FIT_TABLE, EXPERIMENT_TABLE))
+    fit = data[FIT_TABLE]
+    if not isinstance(fit, Mapping):
+        raise ConfigError(f"{path}: [fit] must be a table")
+    _check_keys(f"{path}: [fit]", fit, _FIT_KEYS)
+    entries = data.get(EXPERIMENT_TABLE, [])
+    if not isinstance(entries, list) or not entries:
+        raise ConfigError(f"{path}: no [[experiment]]: give one table per measurement, each with its scene")
+    folder = path.resolve().parent
+    predict = []
+    for p in _strings(f"{path}: [fit] predict", fit.get("predict", [])):
+        predict.append(str(folder / p) if (folder / p).is_file() else p)  # else a preset's name
+    measure = fit.get("measure")
+    if measure is not None and not isinstance(measure, str):
+        raise ConfigError(f"{path}: [fit] measure must be text")
+    return FitRequest(
+        experiments=tuple(_experiment(path, i, e) for i, e in enumerate(entries)),
+        vary=_strings(f"{path}: [fit] vary", fit.get("vary", [])),
+        tolerances=_strings(f"{path}: [fit] tolerance", fit.get("tolerance", [])),
+        measure=measure,
+        max_runs=int(_number(f"{path}: [fit] max_runs", fit["max_runs"], positive=True, whole=True))
+        if "max_runs" in fit else None,
+        coarse=int(_number(f"{path}: [fit] coarse", fit["coarse"], positive=True, whole=True))
+        if "coarse" in fit else None,
+        sets=_strings(f"{path}: [fit] set", fit.get("set", [])),
+        predict=tuple(predict),
+        fit_file=path,
+    )
+
+
+@dataclass(frozen=True)
+class CommandLine:
+    """The command line's options, as parsed; a fit file takes the place of the fit options."""
+
+    config: Path | None = None
+    preset: str | None = None
+    sets: tuple[str, ...] = ()
+    experiment: Path | None = None
+    citation: str = ""
+    targets: tuple[str, ...] = ()
+    uncertainty: float | None = None
+    vary: tuple[str, ...] = ()
+    tolerances: tuple[str, ...] = ()
+    measure: str | None = None
+    max_runs: int | None = None
+    coarse: int | None = None
+    predict: tuple[str, ...] = field(default_factory=tuple)
+
+    def words(self) -> tuple[str, ...]:
+        """These options as `foampile fit` takes them, the scene first."""
+        words = [str(self.config)] if self.config else ["--preset", str(self.preset)]
+        words += [w for s in self.sets for w in ("--set", s)]
+        if self.experiment is not None:
+            words += ["--experiment", str(self.experiment)]
+        if self.citation:
+            words += ["--citation", self.citation]
+        words += [w for t in self.targets for w in ("--target", t)]
+        if self.uncertainty is not None:
+            words += ["--uncertainty", f"{self.uncertainty:g}"]
+        words += [w for v in self.vary for w in ("--vary", v)]
+        if self.measure:
+            words += ["--measure", self.measure]
+        words += [w for t in self.tolerances for w in ("--tolerance", t)]
+        if self.max_runs is not None:
+            words += ["--max-runs", str(self.max_runs)]
+        if self.coarse is not None:
+            words += ["--coarse", str(self.coarse)]
+        words += [w for p in self.predict for w in ("--predict", p)]
+        return tuple(words)
+
+
+def request_from(options: CommandLine) -> FitRequest:
+    """The request the command line makes: one experiment on its scene, or a fit file's."""
+    if options.config is not None and is_fit_file(options.config):
+        # What the fit file states may not be given again: two sources would leave one unsaid.
+        for option, given in (("--vary", options.vary), ("--experiment", options.experiment),
+                              ("--target", options.targets), ("--measure", options.measure),
+                              ("--citation", options.citation), ("--uncertainty", options.uncertainty)):
+            if given:
+                raise ConfigError(f"{option}: the fit file {options.config} says what to fit; give it there"
+                                  " ([fit] and [[experiment]], docs/fit.md)")
+        request = read_fit_file(options.config)
+        return replace(
+            request, sets=request.sets + options.sets, tolerances=request.tolerances + options.tolerances,
+            max_runs=options.max_runs or request.max_runs, coarse=options.coarse or request.coarse,
+            predict=request.predict + options.predict, options=options.words(),
+        )
+    entry = ExperimentEntry(config=options.config, preset=options.preset, sets=options.sets,
+                            profile=options.experiment, citation=options.citation, targets=options.targets,
+                            uncertainty=options.uncertainty)
+    return FitRequest(experiments=(entry,), vary=options.vary, tolerances=options.tolerances,
+                      measure=options.measure, max_runs=options.max_runs, coarse=options.coarse,
+                      predict=options.predict, options=options.words())

@@ -1,0 +1,345 @@
+"""A fit's request checked against its scenes, before any run: the keys and bounds, the measurements, the measure.
+
+Every refusal is one line naming the option (or the fit file's entry), the key and what is allowed:
+reversed or empty bounds, a key that is not a number or not a material's, a bound outside the
+key's range, a measurement of another kind of scene, a target that is not a summary quantity.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Sequence
+
+from ...errors import ConfigError, FoampileError
+from ...scene import MeasuredProfile, Scene, parse_override, preset_names, read_profile_csv
+from ...scene.measured import GEOMETRY_KINDS, check_kind, has_measurement
+from ...scene.schema import AUTO
+from ...scene.validation import key_infos, key_type
+from ..grid import ASPECT_RATIO, Base, require_known_key
+from .request import ExperimentEntry, FitRequest
+
+MEASURES = ("profile", "runout", "height", "runout+height", "targets")
+# The summary quantities a target may name: the deposit, and how long the collapse took.
+TARGETS = ("runout_m", "final_height_m", "back_wall_height_m", "time_to_rest_s")
+SLOT_TARGETS = ("width_spread_m", "runout_spread_m")  # measured across a resolved slot only
+# What a measure compares, as targets: an experiment gives these numbers, or its profile does.
+MEASURE_TARGETS = {"runout": ("runout_m",), "height": ("final_height_m",),
+                   "runout+height": ("runout_m", "final_height_m")}
+
+ANGLE_TOLERANCE = 0.25  # [deg]
+RELATIVE_TOLERANCE = 0.01  # of the middle of the bounds, for a key that is not an angle
+DEFAULT_MAX_RUNS = 12
+# One key's coarse sweep: 4 points bracket it (the bounded search then needs about 6 more runs to
+# 0.25 deg on Case I). Two keys start from the five points of COBYQA's first model (search.py).
+DEFAULT_COARSE = 4
+TWO_KEY_COARSE_RUNS = 5
+MAX_KEYS = 2
+# Tables that say how a scene is computed or measured, not what it is made of.
+METHOD_TABLES = ("numerics", "rest", "post", "experiment", "domain")
+
+
+@dataclass(frozen=True)
+class FitKey:
+    """A key searched between its bounds, to within its tolerance."""
+
+    key: str
+    low: float
+    high: float
+    tolerance: float
+    unit: str
+
+    @property
+    def span(self) -> float:
+        return self.high - self.low
+
+    @property
+    def resolution(self) -> float:
+        """The step values are snapped to: a round number at most a tenth of the tolerance, so that a
+        case folder's name holds its value exactly and two proposals that close are one run."""
+        return 10.0 ** math.floor(math.log10(self.tolerance / 10))
+
+    def label(self, value: float) -> str:
+        """``value`` snapped to the resolution and kept within the bounds, as written in folder names."""
+        step = self.resolution
+        snapped = min(max(round(value / step) * step, self.low), self.high)
+        decimals = max(0, -round(math.log10(step)))
+        text = f"{snapped:.{decimals}f}"
+        return text.rstrip("0").rstrip(".") if "." in text else text
+
+    def snap(self, value: float) -> float:
+        return float(self.label(value))
+
+
+@dataclass(frozen=True)
+class Observation:
+    """One measurement and the scene it was made on: a profile and/or target numbers."""
+
+    name: str
+    base: Base
+    scene: Scene
+    profile: MeasuredProfile | None
+    citation: str
+    targets: dict[str, float] = field(default_factory=dict)
+    weight: float = 1.0
+    uncertainty: float | None = None
+    # The profile came with the fit (not in the scene's [experiment]): each case gets a copy attached.
+    attach_profile: bool = False
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """Another scene, run with the fitted values."""
+
+    name: str
+    base: Base
+    scene: Scene
+
+
+@dataclass(frozen=True)
+class FitSpec:
+    keys: tuple[FitKey, ...]
+    observations: tuple[Observation, ...]
+    measure: str
+    max_runs: int
+    coarse: int
+    predictions: tuple[Prediction, ...]
+    request: FitRequest
+
+    @property
+    def joint(self) -> bool:
+        return len(self.observations) > 1
+
+    @property
+    def coarse_runs(self) -> int:
+        return self.coarse if len(self.keys) == 1 else TWO_KEY_COARSE_RUNS
+
+
+def parse_bounds(text: str, option: str = "--vary") -> tuple[str, float, float]:
+    """``"grains.friction_angle=28:42"`` -> (key, 28.0, 42.0), the key checked to be a material's number."""
+    key, sep, raw = text.partition("=")
+    key = key.strip()
+    low_text, colon, high_text = raw.partition(":")
+    if not sep or not key or not colon:
+        raise ConfigError(f"{option} {text!r}: expected KEY=LOW:HIGH, e.g. grains.friction_angle=28:42")
+    if key == ASPECT_RATIO:
+        raise ConfigError(f"{option} {key}: a derived key (it sets pile.length and pile.height together):"
+                          " fit pile.length or pile.height")
+    require_known_key(key, option)
+    kind = key_type(key)
+    if kind == "whole number":
+        raise ConfigError(f"{option} {key}: a whole number; a fit searches keys that take any number")
+    if kind != "number":
+        raise ConfigError(f"{option} {key}: {kind}, not a number; a fit searches numbers")
+    if key.split(".")[0] in METHOD_TABLES:
+        raise ConfigError(f"{option} {key}: {key.split('.')[0]}.* says how the scene is computed or measured, not what"
+                          " it is made of: give it with --set, and fit the material")
+    try:
+        low, high = float(low_text), float(high_text)
+    except ValueError:
+        raise ConfigError(f"{option} {text!r}: LOW and HIGH must be numbers, e.g. {key}=28:42") from None
+    if not (math.isfinite(low) and math.isfinite(high)):
+        raise ConfigError(f"{option} {text!r}: LOW and HIGH must be finite numbers")
+    if low > high:
+        raise ConfigError(f"{option} {key}={low:g}:{high:g}: the bounds are reversed: give LOW < HIGH ({key}={high:g}:{low:g})")
+    if low == high:
+        raise ConfigError(f"{option} {key}={low:g}:{high:g}: the bounds are empty (LOW = HIGH): give LOW < HIGH,"
+                          " or fix the key with --set")
+    return key, low, high
+
+
+def _units() -> dict[str, str]:
+    return {info.key: info.unit for info in key_infos()}
+
+
+def default_tolerance(key: str, low: float, high: float) -> float:
+    """0.25 deg for an angle; otherwise 1 % of the middle of the bounds (of the span, if that is 0)."""
+    if _units().get(key) == "deg":
+        return ANGLE_TOLERANCE
+    middle = abs(low + high) / 2
+    return RELATIVE_TOLERANCE * (middle if middle > 0 else high - low)
+
+
+def _pairs(texts: Sequence[str], option: str, example: str) -> dict[str, float]:
+    """``KEY=NUMBER`` options as a mapping; a key given twice is refused."""
+    out: dict[str, float] = {}
+    for text in texts:
+        key, sep, raw = text.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise ConfigError(f"{option} {text!r}: expected KEY=VALUE, e.g. {example}")
+        try:
+            value = float(raw)
+        except ValueError:
+            value = math.nan
+        if not (math.isfinite(value) and value > 0):
+            raise ConfigError(f"{option} {key}={raw.strip()}: not allowed: give a number > 0")
+        if key in out:
+            raise ConfigError(f"{option} {key} is given twice: give each once")
+        out[key] = value
+    return out
+
+
+def _keys(request: FitRequest) -> tuple[FitKey, ...]:
+    if not request.vary:
+        raise ConfigError("--vary KEY=LOW:HIGH: give the key to fit and its bounds, e.g. grains.friction_angle=28:42")
+    if len(request.vary) > MAX_KEYS:
+        raise ConfigError(f"--vary is given {len(request.vary)} times: a fit searches one or two keys")
+    bounds = [parse_bounds(v) for v in request.vary]
+    if len({k for k, _, _ in bounds}) != len(bounds):
+        raise ConfigError("--vary: the same key is given twice")
+    tolerances = _pairs(request.tolerances, "--tolerance", "grains.friction_angle=0.25")
+    units = _units()
+    keys = []
+    for key, low, high in bounds:
+        tolerance = tolerances.pop(key, None) or default_tolerance(key, low, high)
+        if tolerance >= high - low:
+            raise ConfigError(f"--tolerance {key}={tolerance:g}: allowed below the bounds' span ({high - low:g})")
+        keys.append(FitKey(key, low, high, tolerance, units.get(key, "")))
+    if tolerances:
+        raise ConfigError(f"--tolerance {next(iter(tolerances))}: not a key given to --vary")
+    return tuple(keys)
+
+
+def _check_bounds(base: Base, keys: Sequence[FitKey], where: str) -> Scene:
+    """Load the scene at every corner of the bounds: a bound outside a key's range, or a corner that
+    breaks a rule between keys (mu(I)'s mu_2 > mu_s), is refused before any run."""
+    fitted = {k.key for k in keys}
+    for given in base.sets:
+        key = ".".join(parse_override(given)[0])
+        if key in fitted:
+            raise ConfigError(f"{where}--set {key}: the key is being fitted (--vary): do not set it as well")
+    for corner in itertools.product(*((k.low, k.high) for k in keys)):
+        overrides = [f"{k.key}={v!r}" for k, v in zip(keys, corner)]
+        try:
+            base.load(overrides)
+        except ConfigError as error:
+            bounds = ", ".join(f"{k.key}={k.low:g}:{k.high:g}" for k in keys)
+            at = ", ".join(f"{k.key}={v:g}" for k, v in zip(keys, corner))
+            raise ConfigError(f"{where}--vary {bounds}: at {at}: {error}") from None
+    return base.load()
+
+
+def _base(entry: ExperimentEntry, sets: Sequence[str]) -> Base:
+    if (entry.config is None) == (entry.preset is None):
+        raise ConfigError("give a scene file or --preset NAME, one of the two")
+    return Base(entry.config, entry.preset, tuple(sets) + entry.sets)
+
+
+def _targets(texts: Sequence[str], scene: Scene, where: str) -> dict[str, float]:
+    targets = _pairs(texts, f"{where}--target", "runout_m=0.315")
+    slot = scene.geometry.kind == "slot" and scene.geometry.slot_model == "resolved"
+    allowed = TARGETS + (SLOT_TARGETS if slot else ())
+    for key in targets:
+        if key in SLOT_TARGETS and not slot:
+            raise ConfigError(f"{where}--target {key}: measured across a resolved slot only (this scene is"
+                              f" {scene.geometry.kind}): allowed {', '.join(allowed)}")
+        if key not in allowed:
+            raise ConfigError(f"{where}--target {key}: not a summary quantity: allowed {', '.join(allowed)}")
+    return targets
+
+
+def _observation(entry: ExperimentEntry, request: FitRequest, keys: Sequence[FitKey], where: str) -> Observation:
+    base = _base(entry, request.sets)
+    scene = _check_bounds(base, keys, where)
+    if entry.kind is not None and entry.kind not in GEOMETRY_KINDS:
+        raise ConfigError(f"{where}kind = {entry.kind!r} is not allowed: choose one of {', '.join(GEOMETRY_KINDS)}")
+    if entry.kind is not None and entry.kind != scene.geometry.kind:
+        raise ConfigError(f"{where}the experiment was measured in a {entry.kind} scene: allowed only with"
+                          f" geometry.kind = {entry.kind} (this scene is {scene.geometry.kind})")
+    targets = _targets(entry.targets, scene, where)
+    spec = scene.experiment
+    profile, citation, attach = None, entry.citation, False
+    if entry.profile is not None:
+        try:
+            profile = read_profile_csv(Path(entry.profile), scene.pile)
+        except FoampileError as error:
+            raise ConfigError(f"{where}--experiment: {error}") from None
+        check_kind(profile, scene)
+        citation = citation or profile.citation
+        attach = True
+        if not citation:
+            raise ConfigError(f"{where}--experiment {entry.profile}: a measurement needs a citation (--citation, or a"
+                              " '# citation: ...' line in the CSV)")
+    elif not targets and has_measurement(spec):
+        # The scene's own [experiment] (checked, citation and kind, when the scene was loaded).
+        profile = read_profile_csv(Path(spec.profile), scene.pile) if spec.profile else None
+        citation = spec.citation or (profile.citation if profile else "")
+        if spec.runout != AUTO:
+            targets["runout_m"] = float(spec.runout)
+        if spec.final_height != AUTO:
+            targets["final_height_m"] = float(spec.final_height)
+    if profile is None and not targets:
+        raise ConfigError(f"{where}nothing to fit to: give --experiment CSV (a measured deposit) or --target KEY=VALUE,"
+                          " or a scene with an [experiment]")
+    if profile is not None and not (profile.h > 0).any():
+        raise ConfigError(f"{where}experiment profile {profile.path}: h is 0 everywhere: there is no deposit to fit")
+    name = entry.name or scene.name
+    return Observation(name, base, scene, profile, citation, targets, entry.weight, entry.uncertainty, attach)
+
+
+def _measure(request: FitRequest, observations: Sequence[Observation]) -> str:
+    measure = request.measure
+    if measure is None:
+        measure = "profile" if all(o.profile is not None for o in observations) else "targets"
+    if measure not in MEASURES:
+        raise ConfigError(f"--measure {measure!r} is not allowed: choose one of {', '.join(MEASURES)}")
+    for o in observations:
+        lacking = (measure == "profile" and o.profile is None) or (measure == "targets" and not o.targets) or any(
+            q not in o.targets and o.profile is None for q in MEASURE_TARGETS.get(measure, ()))
+        if lacking:
+            has = ("a profile" if o.profile is not None else "") or ("targets " + ", ".join(o.targets))
+            raise ConfigError(f"--measure {measure}: the experiment {o.name} cannot give it (it has {has})")
+    return measure
+
+
+def _predictions(texts: Sequence[str], keys: Sequence[FitKey]) -> tuple[Prediction, ...]:
+    predictions = []
+    names: set[str] = set()
+    for text in texts:
+        path = Path(text)
+        if path.is_file():
+            base = Base(path)
+        elif text in preset_names():
+            base = Base(preset=text)
+        else:
+            raise ConfigError(f"--predict {text}: no such scene file, nor a preset ({', '.join(preset_names())})")
+        scene = _check_bounds(base, keys, f"--predict {text}: ")
+        name, n = scene.name, 2
+        while name in names:
+            name, n = f"{scene.name}-{n}", n + 1
+        names.add(name)
+        predictions.append(Prediction(name, base, scene))
+    return tuple(predictions)
+
+
+def build_spec(request: FitRequest) -> FitSpec:
+    """Check everything the fit is asked, against its scenes; raises ConfigError (one line) before any run."""
+    keys = _keys(request)
+    if not request.experiments:
+        raise ConfigError("nothing to fit to: give --experiment CSV or --target KEY=VALUE")
+    several = len(request.experiments) > 1
+    observations = []
+    for i, entry in enumerate(request.experiments):
+        where = f"[[experiment]] {i + 1}: " if several else ""
+        observations.append(_observation(entry, request, keys, where))
+    names = [o.name for o in observations]
+    if len(set(names)) != len(names):
+        raise ConfigError(f"[[experiment]]: two experiments are named {next(n for n in names if names.count(n) > 1)!r}:"
+                          " give each a name of its own (name = ...)")
+    if several and any(not n.replace("-", "").replace("_", "").replace(".", "").isalnum() for n in names):
+        raise ConfigError("[[experiment]] name: letters, digits, '_', '.' or '-' only (it names folders)")
+    if request.coarse is not None and len(keys) == 2:
+        raise ConfigError(f"--coarse {request.coarse}: for one key only; two keys start from the {TWO_KEY_COARSE_RUNS}"
+                          " points of the search's first model")
+    coarse = request.coarse or DEFAULT_COARSE
+    if not 2 <= coarse <= 20:
+        raise ConfigError(f"--coarse {coarse}: allowed from 2 to 20 points")
+    spec = FitSpec(keys, tuple(observations), _measure(request, observations), request.max_runs or DEFAULT_MAX_RUNS,
+                   coarse, _predictions(request.predict, keys), request)
+    if spec.max_runs < spec.coarse_runs:
+        raise ConfigError(f"--max-runs {spec.max_runs}: the coarse sweep alone takes {spec.coarse_runs} runs:"
+                          f" allowed >= {spec.coarse_runs}" + (" (or fewer --coarse points)" if len(keys) == 1 else ""))
+    return spec
