@@ -18,7 +18,6 @@ import csv
 import datetime
 import json
 import shutil
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
@@ -27,22 +26,15 @@ from ..errors import FoampileError
 from ..scene import LAWS
 from ..studies import ASPECT_RATIO, STUDY_CSV, STUDY_JSON, STUDY_PNG, SweepPlan, setting_label
 from .collection import Collection, Run, load_collection, scene_dict, scene_value
-from .figures import aspect_kind, distinct_measurements, plot_aspect_ratio, plot_final_profiles, plot_history, plot_trend
+from .figures import (Figure, aspect_kind, distinct_measurements, plot_aspect_ratio, plot_final_profiles, plot_history,
+                      plot_trend)
+from .fit_section import best_cases, fit_command, fit_figures
 from .snapshots import plot_snapshots
 from .tables import results_table, write_results_csv
 
 INDEX = "index.html"
 RESULTS_CSV = "results.csv"
 GENERATOR = f"foampile {__version__} report"
-
-
-@dataclass
-class Figure:
-    file: str
-    title: str
-    caption: str
-    # A table shown under the figure (a study's cost and error of each setting), header first.
-    table: list[list[str]] | None = None
 
 
 def _template() -> Any:
@@ -140,7 +132,8 @@ def write_report(
                           "farthest cell in the grains (alpha > 0.5) at every time step, from post/history.csv; it runs "
                           "ahead of the runout, which counts only a deposit thicker than the runout threshold."))
     figures += _study_figures([Path(d) for d in dirs], out_dir)
-    for r in runs:
+    figures += fit_figures([Path(d) for d in dirs], out_dir, report)
+    for r in _snapshot_runs(runs, [Path(d) for d in dirs]):
         file, times, threshold = plot_snapshots(out_dir / f"snapshots_{_safe_file_name(r.name)}.png", r, dead_zone_speed)
         figures.append(Figure(file, f"Snapshots: {r.label}",
                               f"Grain fraction (colour), grain velocity (arrows, one scale for the three times) and the "
@@ -157,7 +150,7 @@ def write_report(
     html = _template().render(
         title=title, generator=GENERATOR, generated=datetime.datetime.now().strftime("%Y-%m-%d %H:%M"),
         openfoam_versions=", ".join(versions), header=header, rows=rows, figures=figures,
-        commands=[_sweep_command(plan, str(d)) for d, plan in collection.sweeps],
+        commands=[fit_command(d) or _sweep_command(plan, str(d)) for d, plan in collection.sweeps],
         runs=collection.runs, varied=collection.varied, measurements=measurements,
         laws=[(lw, lw.describe()) for lw in LAWS if lw.kind in _law_kinds(runs)], threshold_note=_threshold_note(runs),
         results_csv=RESULTS_CSV,
@@ -165,6 +158,13 @@ def write_report(
     index = out_dir / INDEX
     index.write_text(html)
     return index
+
+
+def _snapshot_runs(runs: Sequence[Run], dirs: Sequence[Path]) -> list[Run]:
+    """Every run, but of a fit only its best: the others are the search's way there."""
+    best = best_cases(dirs)
+    return [r for r in runs if r.case_dir is None or r.case_dir.parent not in best
+            or r.case_dir.name in best[r.case_dir.parent]]
 
 
 def _percent(value: object) -> str:
