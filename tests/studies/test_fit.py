@@ -1,0 +1,141 @@
+"""`foampile fit` for real, through the command line: known values recovered on Case I at 10 mm cells.
+
+The "measurement" is a deposit made by foampile itself at phi = 37 deg (and the paper's alpha =
+1 Pa s), with 2 % noise on every h (normal, relative, a fixed seed): a profile fit must find phi
+within 0.5 deg in at most 10 runs, a --target fit on that run's runout the same, and a fit of phi
+and alpha together must hold both true values inside the intervals it states. Each run is about
+4 s here (written every 0.2 s of simulated time: fewer fields to read back, the same deposit).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from foampile.results import read_final_profile, read_summary
+from foampile.results.summary import Summary
+from foampile.scene import read_profile_csv
+from foampile.studies.accuracy import profile_l1_distance
+
+pytestmark = pytest.mark.openfoam
+
+SCENE = ["--preset", "case-i", "--set", "numerics.cell_size=0.01", "--set", "numerics.write_interval=0.2"]
+PHI = "grains.friction_angle"
+TRUE_PHI = 37.0
+VARY = ["--vary", f"{PHI}=28:42"]
+
+
+def foampile(*args: str) -> subprocess.CompletedProcess[str]:
+    result = subprocess.run([sys.executable, "-m", "foampile", *args], capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, f"foampile {' '.join(args)}:\n{result.stdout[-3000:]}\n{result.stderr}"
+    return result
+
+
+@pytest.fixture(scope="module")
+def measured(tmp_path_factory: pytest.TempPathFactory, library: Path) -> tuple[Path, Summary]:
+    """The measured deposit (a CSV) and the summary of the run it was made from."""
+    root = tmp_path_factory.mktemp("measured")
+    case = root / "phi37"
+    foampile("setup", *SCENE, "--set", f"{PHI}={TRUE_PHI}", str(case))
+    foampile("run", str(case))
+    foampile("post", str(case))
+    x, h = read_final_profile(case)
+    noisy = h * (1 + 0.02 * np.random.default_rng(18).standard_normal(h.size))
+    path = root / "deposit.csv"
+    path.write_text("# citation: foampile, Case I at 10 mm cells, phi = 37 deg, 2 % noise (tests/studies/test_fit.py)\n"
+                    "# kind: plane\nx_m,h_m\n" + "".join(f"{a!r},{max(b, 0.0)!r}\n" for a, b in zip(x, noisy)))
+    summary = read_summary(case)
+    assert summary is not None
+    return path, summary
+
+
+def record_of(out: Path) -> dict:
+    return json.loads((out / "fit.json").read_text())
+
+
+def test_a_noisy_profile_gives_phi_within_half_a_degree_in_ten_runs(tmp_path: Path, measured: tuple[Path, Summary]) -> None:
+    deposit, _ = measured
+    out = tmp_path / "fit"
+    command = ["fit", *SCENE, "--experiment", str(deposit), *VARY, "--max-runs", "10", "--jobs", "2", str(out)]
+    said = foampile(*command).stdout
+    record = record_of(out)
+    best = record["best"][PHI]
+    assert record["runs"] <= 10 and abs(best - TRUE_PHI) <= 0.5, record["evaluations"]
+    low, high = record["interval"][PHI]
+    assert low <= TRUE_PHI <= high and high - low < 4, "the interval holds the truth and says something"
+    assert f"{PHI} = {best:g} deg" in said and "fit.json" in said
+    # Every evaluation is a case of the fit's sweep folder, run once, with its wall times.
+    names = [c["name"] for c in json.loads((out / "sweep.json").read_text())["cases"]]
+    assert len(names) == len(set(names)) == record["runs"] == len(record["evaluations"])
+    for evaluation in record["evaluations"]:
+        (case,) = evaluation["cases"]
+        assert case["case"] in names and (out / case["case"] / "post" / "summary.json").is_file()
+        assert (out / case["case"] / "experiment.csv").is_file()  # the report compares each run with it
+        assert 0 < case["wall_time_s"] <= case["elapsed_s"]
+    assert record["stopped"] in ("tolerance", "max_runs") and record["finished"]
+    assert record["runs_elapsed_s"] >= record["solver_wall_time_s"] > 0 and record["wall_time_s"] > 0
+    with open(out / "fit.csv", newline="") as stream:
+        rows = list(csv.DictReader(stream))
+    assert [float(r[PHI]) for r in rows] == [e["values"][PHI] for e in record["evaluations"]]
+    assert all((out / name).stat().st_size > 10_000 for name in ("fit.png", "fit_deposit.png"))
+    # The misfit is the reports' profile distance of the best run's own deposit.
+    (best_case,) = record["best_cases"]
+    x, h = read_final_profile(out / best_case)
+    data = read_profile_csv(deposit)
+    assert record["misfit"] == pytest.approx(profile_l1_distance(x, h, data.x, data.h), rel=1e-9)
+
+    # The same command again runs nothing: every value it asks for is found done, the answer the same.
+    foampile(*command)
+    again = record_of(out)
+    assert again["runs_this_time"] == 0 and again["best"] == record["best"] and again["runs"] == record["runs"]
+
+    report = tmp_path / "report"
+    foampile("report", str(out), "-o", str(report))
+    html = (report / "index.html").read_text()
+    assert f"Fit of {PHI}" in html and "The best fit&#39;s deposit" in html
+    assert f"foampile fit {' '.join(SCENE)}" in html  # the fit's own command, not a sweep's
+    table = html.split('<table class="study">')[1].split("</table>")[0]
+    assert table.count("<tr>") == 1 + record["runs"] and "(best)" in table
+    assert [p.name for p in report.glob("snapshots_*.png")] == [f"snapshots_{best_case}.png"]
+
+
+def test_a_target_fit_recovers_phi_and_predicts_another_pile(tmp_path: Path, measured: tuple[Path, Summary]) -> None:
+    _, summary = measured
+    tall = tmp_path / "tall.toml"
+    tall.write_text('name = "tall"\n[pile]\nlength = 0.1\nheight = 0.1\n'
+                    '[numerics]\ncell_size = 0.01\nwrite_interval = 0.2\n')
+    out = tmp_path / "fit"
+    foampile("fit", *SCENE, "--target", f"runout_m={summary.runout_m!r}", *VARY, "--max-runs", "10", "--jobs", "2",
+             "--predict", str(tall), str(out))
+    record = record_of(out)
+    best = record["best"][PHI]
+    assert record["measure"] == "targets" and record["runs"] <= 10
+    assert abs(best - TRUE_PHI) <= 0.5, record["evaluations"]
+    low, high = record["interval"][PHI]
+    assert low <= TRUE_PHI <= high
+    (prediction,) = record["predictions"]
+    case = out / prediction["case"]
+    predicted = read_summary(case)
+    assert prediction["status"] == "at_rest" and predicted is not None and prediction["runout_m"] == predicted.runout_m
+    assert predicted.scene["grains"]["friction_angle"] == best and predicted.scene["pile"]["length"] == 0.1
+    assert predicted.runout_m != summary.runout_m  # another pile, another deposit
+
+
+def test_two_keys_are_recovered_within_their_stated_intervals(tmp_path: Path, measured: tuple[Path, Summary]) -> None:
+    deposit, _ = measured
+    out = tmp_path / "fit"
+    foampile("fit", *SCENE, "--experiment", str(deposit), *VARY, "--vary", "rheology.alpha=0.2:5",
+             "--tolerance", f"{PHI}=1", "--tolerance", "rheology.alpha=0.3", "--max-runs", "14", "--jobs", "2", str(out))
+    record = record_of(out)
+    assert record["stopped"] == "tolerance" and record["runs"] <= 14, record["evaluations"]
+    for key, truth, span in ((PHI, TRUE_PHI, 14.0), ("rheology.alpha", 1.0, 4.8)):
+        low, high = record["interval"][key]
+        assert low <= truth <= high, (key, record["interval"], record["best"])
+        assert high - low < 0.6 * span, f"{key}: the interval says something"
+    assert (out / "fit.png").stat().st_size > 10_000
