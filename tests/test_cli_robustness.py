@@ -40,6 +40,7 @@ from foampile.run import Status
 from foampile.run.record import RunRecord, write_run_record
 from foampile.scene import load_scene, scene_to_toml
 from foampile.studies import Axis, Base, SweepPlan, parse_vary
+from foampile.studies.fit import DEPOSIT_PNG, FIT_JSON, FIT_PNG, FitRecord
 from foampile.studies.grid import build_grid
 
 LIBRARY = Path("/nonexistent/libfoampile.so")
@@ -47,6 +48,8 @@ TINY = ["numerics.cell_size=0.01"]  # Case I at 10 mm: 540 cells
 TIME = "0.5"  # the one written time of the case that "ran"
 CASE = "case"
 SWEEP = "sweep"
+FIT = "fit"
+SCENE = "scene.toml"
 VARY = "grains.friction_angle=30,34"
 
 
@@ -93,7 +96,29 @@ def workspace(tmp_path_factory: pytest.TempPathFactory) -> Path:
     SweepPlan.make(base, axes, points, keep="area", jobs=1).write(sweep)
     shutil.copytree(case, sweep / points[0].name)
     (sweep / points[0].name / "sweep-status.json").write_text(json.dumps({"status": "at_rest"}))
+    _fit_folder(root, sweep, points[0].name)
     return root
+
+
+def _fit_folder(root: Path, sweep: Path, name: str) -> None:
+    """What a finished `foampile fit` of one run leaves: its sweep folder, fit.json and its two figures."""
+    fit = root / FIT
+    shutil.copytree(sweep, fit)
+    for figure in (FIT_PNG, DEPOSIT_PNG):
+        shutil.copy(sweep / name / "post" / "final_profile.png", fit / figure)
+    key = "grains.friction_angle"
+    case = {"experiment": "case-i", "case": name, "misfit": 0.01, "profile_l1": None, "errors": {"runout_m": 0.01},
+            "runout_m": 0.3, "final_height_m": 0.1, "wall_time_s": 1.0, "elapsed_s": 2.0, "run_now": False}
+    FitRecord(
+        command=f"foampile fit {SCENE} --target runout_m=0.3 --vary {key}=30:34 {FIT}", date="", measure="targets",
+        keys=[{"key": key, "low": 30.0, "high": 34.0, "tolerance": 0.25, "resolution": 0.01, "unit": "deg"}],
+        experiments=[{"name": "case-i", "citation": ""}], best={key: 30.0}, misfit=0.01, best_cases=[name],
+        interval={key: [30.0, 34.0]}, interval_open={key: [True, True]},
+        threshold={"misfit": 0.011, "from": "10 % above the best misfit"}, runs=1, cases_run=1, runs_this_time=0,
+        max_runs=12, stopped="max_runs", at_bound=[], wall_time_s=3.0, runs_elapsed_s=2.0, solver_wall_time_s=1.0,
+        finished=True, evaluations=[{"index": 1, "stage": "coarse", "values": {key: 30.0}, "misfit": 0.01,
+                                     "cases": [case]}],
+    ).write(fit)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -112,10 +137,11 @@ def _first_case() -> str:
 
 
 SWEEP_CASE = _first_case()
+FIT_CASE = FIT + SWEEP_CASE.removeprefix(SWEEP)
 CASE_SLOTS = (CASE, f"{CASE}/case.json", f"{CASE}/run.json", f"{CASE}/0", f"{CASE}/{TIME}",
               f"{CASE}/{TIME}/alpha.grains", f"{CASE}/{TIME}/U", f"{CASE}/system/controlDict")
 POSTED_SLOTS = (f"{CASE}/post", f"{CASE}/post/summary.json", f"{CASE}/post/profiles.csv", f"{CASE}/post/history.csv")
-ARGV_SLOTS = ("scene.toml", "new", CASE, "report", "sweep2", SWEEP)
+ARGV_SLOTS = ("scene.toml", "new", CASE, "report", "sweep2", SWEEP, FIT)
 
 COMMANDS = (
     Command("setup", lambda at: ["setup", at("scene.toml"), at("new")], ("scene.toml", "new", ".")),
@@ -132,6 +158,9 @@ COMMANDS = (
              f"{SWEEP_CASE}/post/summary.json")),
     Command("report a sweep", lambda at: ["report", at(SWEEP), "-o", at("report")],
             (SWEEP, f"{SWEEP}/sweep.json", SWEEP_CASE, f"{SWEEP_CASE}/case.json", "report")),
+    Command("report a fit", lambda at: ["report", at(FIT), "-o", at("report")],
+            (FIT, f"{FIT}/{FIT_JSON}", f"{FIT}/{FIT_PNG}", f"{FIT}/{DEPOSIT_PNG}", f"{FIT}/sweep.json",
+             FIT_CASE, f"{FIT_CASE}/sweep-status.json", "report")),
 )
 BY_NAME = {c.name: c for c in COMMANDS}
 

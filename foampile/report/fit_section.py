@@ -44,6 +44,13 @@ def _answer(record: FitRecord) -> str:
             f" {record.solver_wall_time_s:.0f} s in the solver.")
 
 
+def _number(value: object, scale: float = 1.0, fmt: str = ".4g") -> str:
+    """A number of fit.json as the table shows it; "" for one that is missing (or not a number)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return ""
+    return format(value * scale, fmt)
+
+
 def _evaluations_table(record: FitRecord) -> list[list[str]]:
     keys = [k["key"] for k in record.keys]
     several = len(record.experiments) > 1
@@ -52,13 +59,13 @@ def _evaluations_table(record: FitRecord) -> list[list[str]]:
     best = set(record.best_cases)
     for e in record.evaluations:
         for c in e["cases"]:
-            row = [str(e["index"]) + (" (best)" if c.get("case") in best else ""), str(e.get("stage", "")),
-                   *(f"{e['values'][k]:g}" for k in keys), f"{e['misfit']:.4g}"]
+            c = c if isinstance(c, dict) else {}
+            row = [f"{e.get('index', '')}" + (" (best)" if c.get("case") in best else ""), str(e.get("stage", "")),
+                   *(f"{e['values'][k]:g}" for k in keys), _number(e["misfit"])]
             if several:
-                row += [str(c.get("experiment", "")), f"{c.get('misfit', 0.0):.4g}"]
-            wall = c.get("wall_time_s")
-            row += [f"{100 * c.get('runout_m', 0.0):.2f}", f"{100 * c.get('final_height_m', 0.0):.2f}",
-                    "" if wall is None else f"{wall:.1f}", str(c.get("case", ""))]
+                row += [str(c.get("experiment", "")), _number(c.get("misfit"))]
+            row += [_number(c.get("runout_m"), 100, ".2f"), _number(c.get("final_height_m"), 100, ".2f"),
+                    _number(c.get("wall_time_s"), fmt=".1f"), str(c.get("case", ""))]
             table.append(row)
     return table
 
@@ -67,13 +74,11 @@ def _predictions_table(record: FitRecord) -> list[list[str]]:
     table = [["prediction", "scene", "L x H [cm]", "status", "runout [cm]", "final height [cm]", "time to rest [s]",
               "case"]]
     for p in record.predictions:
-        def cm(key: str) -> str:
-            return "" if p.get(key) is None else f"{100 * p[key]:.2f}"
-
-        rest = p.get("time_to_rest_s")
         table.append([str(p.get("name", "")), str(p.get("scene", "")),
-                      f"{cm('pile_length_m')} x {cm('pile_height_m')}", str(p.get("status", "")), cm("runout_m"),
-                      cm("final_height_m"), "" if rest is None else f"{rest:.3f}", str(p.get("case", ""))])
+                      f"{_number(p.get('pile_length_m'), 100, '.3g')} x {_number(p.get('pile_height_m'), 100, '.3g')}",
+                      str(p.get("status", "")), _number(p.get("runout_m"), 100, ".2f"),
+                      _number(p.get("final_height_m"), 100, ".2f"), _number(p.get("time_to_rest_s"), fmt=".3f"),
+                      str(p.get("case", ""))])
     return table
 
 

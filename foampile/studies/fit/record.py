@@ -129,6 +129,15 @@ def _well_formed(record: FitRecord) -> bool:
                 for e in record.evaluations)
         and isinstance(record.predictions, list) and all(isinstance(p, dict) for p in record.predictions)
         and isinstance(record.best_cases, list) and all(isinstance(c, str) for c in record.best_cases)
+        and isinstance(record.interval_open, dict)
+        and all(isinstance(record.interval_open.get(n), list) and len(record.interval_open[n]) == 2 for n in names)
+        and isinstance(record.at_bound, list) and all(isinstance(a, str) for a in record.at_bound)
+        and all(number(v) for v in (record.wall_time_s, record.runs_elapsed_s, record.solver_wall_time_s))
+        and isinstance(record.cases_run, int) and isinstance(record.runs_this_time, int)
+        and isinstance(record.measure, str) and isinstance(record.finished, bool)
+        and isinstance(record.experiments, list)
+        and all(isinstance(x, dict) and isinstance(x.get("name"), str) for x in record.experiments)
+        and all(isinstance(k.get("unit", ""), str) for k in record.keys)
     )
 
 
