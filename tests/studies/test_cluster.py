@@ -9,6 +9,7 @@ script is exercised wherever Slurm is not installed.
 from __future__ import annotations
 
 import csv
+import json
 import os
 import shutil
 import subprocess
@@ -94,3 +95,16 @@ def test_the_array_job_script_runs_each_task_by_itself(tmp_path: Path, library: 
     assert again.returncode == 0
     foampile("gather", str(out))
     assert [r["status"] for r in rows(out)] == ["at_rest", "at_rest"]
+
+
+def test_a_fit_on_slurm_submits_each_batch_and_waits_for_it(tmp_path: Path, library: Path, slurm: dict[str, str]) -> None:
+    out = tmp_path / "fit"
+    said = foampile("fit", "--preset", "case-i", "--set", "numerics.cell_size=0.01", "--set", "numerics.write_interval=0.2",
+                    "--target", "runout_m=0.36", "--vary", "grains.friction_angle=30:40", "--coarse", "2",
+                    "--max-runs", "3", "--slurm", str(out), env=slurm).stdout
+    assert said.count("submitted Slurm array job") == 2  # the coarse batch, then the search's one value
+    record = json.loads((out / "fit.json").read_text())
+    assert record["finished"] and record["runs"] == 3 and record["runs_this_time"] == 3
+    assert "#SBATCH --array=2" in (out / "sweep.sbatch").read_text()  # the last batch: only the new case
+    assert len(list((out / "slurm").glob("*.out"))) == 3
+    assert all(r["status"] == "at_rest" for r in rows(out))

@@ -11,8 +11,10 @@ from __future__ import annotations
 
 import csv
 import json
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -139,3 +141,39 @@ def test_two_keys_are_recovered_within_their_stated_intervals(tmp_path: Path, me
         assert low <= truth <= high, (key, record["interval"], record["best"])
         assert high - low < 0.6 * span, f"{key}: the interval says something"
     assert (out / "fit.png").stat().st_size > 10_000
+
+
+def test_a_fit_stopped_by_ctrl_c_goes_on_where_it_stopped(tmp_path: Path, measured: tuple[Path, Summary]) -> None:
+    _, summary = measured
+    out = tmp_path / "fit"
+    command = ["fit", *SCENE, "--target", f"runout_m={summary.runout_m!r}", *VARY, "--coarse", "2", "--max-runs", "3",
+               "--jobs", "1", str(out)]
+    # As from a terminal: a test session started in the background has SIGINT ignored, and the
+    # child would inherit that (tests/run/test_interrupt.py).
+    process = subprocess.Popen([sys.executable, "-m", "foampile", *command], stdout=subprocess.DEVNULL,
+                               stderr=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    second = out / "friction_angle=38.5"  # the coarse sweep's second case, run after the first (--jobs 1)
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline:
+        log = second / "log.interFoam"
+        if log.is_file() and "\nTime = 0.2" in log.read_text(errors="replace"):
+            break
+        time.sleep(0.2)
+    else:
+        process.kill()
+        pytest.fail("the second case did not get going")
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 130 and "interrupted" in err, err
+    first = json.loads((out / "friction_angle=31.5" / "sweep-status.json").read_text())
+    assert first["status"] == "at_rest"
+    assert json.loads((second / "sweep-status.json").read_text())["status"] == "interrupted"
+    assert not record_of(out)["finished"]
+
+    foampile(*command)
+    record = record_of(out)
+    assert record["finished"] and record["runs"] == 3 and record["runs_this_time"] == 2  # the first is not run again
+    assert json.loads((out / "friction_angle=31.5" / "sweep-status.json").read_text()) == first
+    # The interrupted case went on from its last written time: its record of the steps has two segments.
+    assert len(list((second / "postProcessing" / "grainsAtRest").iterdir())) == 2

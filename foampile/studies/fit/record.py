@@ -41,7 +41,7 @@ class FitRecord:
     threshold: dict[str, Any]  # misfit, from
     runs: int  # evaluations (distinct values); each ran every experiment's scene once
     cases_run: int
-    runs_this_time: int
+    runs_this_time: int  # cases this command ran (the others were found done in the folder)
     max_runs: int
     stopped: str  # tolerance, max_runs (or running, until the search ends)
     at_bound: list[str]
@@ -114,12 +114,14 @@ def _well_formed(record: FitRecord) -> bool:
         isinstance(k, dict) and isinstance(k.get("key"), str) and all(number(k.get(f)) for f in ("low", "high"))
         for k in record.keys)
     names = [k["key"] for k in record.keys] if keys_ok else []
+    # Before its first batch has run, a fit has no best value nor intervals yet.
+    answered = names if record.evaluations else []
     return (
         keys_ok and bool(names)
-        and isinstance(record.best, dict) and all(number(record.best.get(n)) for n in names)
+        and isinstance(record.best, dict) and all(number(record.best.get(n)) for n in answered)
         and isinstance(record.interval, dict)
         and all(isinstance(record.interval.get(n), list) and len(record.interval[n]) == 2
-                and all(number(v) for v in record.interval[n]) for n in names)
+                and all(number(v) for v in record.interval[n]) for n in answered)
         and number(record.misfit) and isinstance(record.runs, int) and isinstance(record.stopped, str)
         and isinstance(record.command, str) and isinstance(record.threshold, dict)
         and number(record.threshold.get("misfit"))
@@ -130,7 +132,7 @@ def _well_formed(record: FitRecord) -> bool:
         and isinstance(record.predictions, list) and all(isinstance(p, dict) for p in record.predictions)
         and isinstance(record.best_cases, list) and all(isinstance(c, str) for c in record.best_cases)
         and isinstance(record.interval_open, dict)
-        and all(isinstance(record.interval_open.get(n), list) and len(record.interval_open[n]) == 2 for n in names)
+        and all(isinstance(record.interval_open.get(n), list) and len(record.interval_open[n]) == 2 for n in answered)
         and isinstance(record.at_bound, list) and all(isinstance(a, str) for a in record.at_bound)
         and all(number(v) for v in (record.wall_time_s, record.runs_elapsed_s, record.solver_wall_time_s))
         and isinstance(record.cases_run, int) and isinstance(record.runs_this_time, int)

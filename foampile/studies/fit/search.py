@@ -7,8 +7,9 @@
   models the misfit as a quadratic, in coordinates scaled by each key's tolerance, so that its final
   trust-region radius of 1 is the tolerance of every key at once. Its first model needs the centre
   of the bounds and the points one radius away along each key (a quarter of the narrower bounds):
-  those five are the coarse sweep. On misfits shaped like a deposit's (measured on models of them,
-  benchmarks/fit_runs.py) it needs about 16 runs to the tolerance where Nelder-Mead needs 27.
+  those five are the coarse sweep. On model misfits shaped like a deposit's (benchmarks/fit_runs.py)
+  it reaches tolerances of 0.25 deg and 0.1 Pa s in a median 14 to 16 runs, where Nelder-Mead from
+  the same five points needs 24.
 
 Every proposed value is snapped to the key's resolution (``FitKey.label``) and looked up before it
 is run: a value is never run twice, and a search that is run again replays its path from the
