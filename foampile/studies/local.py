@@ -23,6 +23,7 @@ from typing import Any, Callable, Sequence
 
 from ..errors import ConfigError
 from ..openfoam.install import require_openfoam
+from ..results.figures import pyplot
 from ..run import Status
 from .grid import Axis, Base, Keep, Point
 from .plan import plan_sweep
@@ -106,6 +107,9 @@ def run_concurrently(
     safe, and a Ctrl-C reaches every worker, whose runner then stops its interFoam.
     """
     context = multiprocessing.get_context("fork")  # `python -m foampile` cannot be re-imported by spawn
+    # Every worker's post-processing draws with pyplot, whose import takes 0.9 s here: imported once
+    # in this process, each forked worker starts with it (a tenth of a 10 mm Case I run's time).
+    pyplot()
     pending = list(ready)
     running: dict[str, tuple[Point, Path, Any, float]] = {}
     done = 0

@@ -51,7 +51,7 @@ def measured(tmp_path_factory: pytest.TempPathFactory, library: Path) -> tuple[P
     noisy = h * (1 + 0.02 * np.random.default_rng(18).standard_normal(h.size))
     path = root / "deposit.csv"
     path.write_text("# citation: foampile, Case I at 10 mm cells, phi = 37 deg, 2 % noise (tests/studies/test_fit.py)\n"
-                    "# kind: plane\nx_m,h_m\n" + "".join(f"{a!r},{max(b, 0.0)!r}\n" for a, b in zip(x, noisy)))
+                    "# kind: plane\nx_m,h_m\n" + "".join(f"{float(a)!r},{max(float(b), 0.0)!r}\n" for a, b in zip(x, noisy)))
     summary = read_summary(case)
     assert summary is not None
     return path, summary
@@ -61,14 +61,51 @@ def record_of(out: Path) -> dict:
     return json.loads((out / "fit.json").read_text())
 
 
+def interrupt_while_running(command: list[str], case: Path) -> str:
+    """Start `foampile COMMAND`, Ctrl-C it once ``case``'s solver is well on, and return its stderr."""
+    # As from a terminal: a test session started in the background has SIGINT ignored, and the
+    # child would inherit that (tests/run/test_interrupt.py).
+    process = subprocess.Popen([sys.executable, "-m", "foampile", *command], stdout=subprocess.DEVNULL,
+                               stderr=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline:
+        log = case / "log.interFoam"
+        if log.is_file() and "\nTime = 0.2" in log.read_text(errors="replace"):
+            break
+        time.sleep(0.1)
+    else:
+        process.kill()
+        pytest.fail(f"{case.name} did not get going")
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 130 and "interrupted" in err, err
+    return err
+
+
+def status(case: Path) -> dict:
+    return json.loads((case / "sweep-status.json").read_text())
+
+
 def test_a_noisy_profile_gives_phi_within_half_a_degree_in_ten_runs(tmp_path: Path, measured: tuple[Path, Summary]) -> None:
     deposit, _ = measured
     out = tmp_path / "fit"
     command = ["fit", *SCENE, "--experiment", str(deposit), *VARY, "--max-runs", "10", "--jobs", "2", str(out)]
+    # Ctrl-C in the coarse sweep's second pair of runs (two at a time): the first pair is done.
+    first, third = out / "friction_angle=29.75", out / "friction_angle=36.75"
+    interrupt_while_running(command, third)
+    done = status(first)
+    assert done["status"] == "at_rest" and status(third)["status"] == "interrupted"
+    assert not record_of(out)["finished"]
+
     said = foampile(*command).stdout
     record = record_of(out)
     best = record["best"][PHI]
     assert record["runs"] <= 10 and abs(best - TRUE_PHI) <= 0.5, record["evaluations"]
+    # ... having gone on where it stopped: the cases done were not run again, the one interrupted
+    # went on from its last written time (its record of the steps has two segments).
+    assert record["runs_this_time"] == record["runs"] - 2 and status(first) == done
+    assert len(list((third / "postProcessing" / "grainsAtRest").iterdir())) == 2
     low, high = record["interval"][PHI]
     assert low <= TRUE_PHI <= high and high - low < 4, "the interval holds the truth and says something"
     assert f"{PHI} = {best:g} deg" in said and "fit.json" in said
@@ -142,38 +179,3 @@ def test_two_keys_are_recovered_within_their_stated_intervals(tmp_path: Path, me
         assert high - low < 0.6 * span, f"{key}: the interval says something"
     assert (out / "fit.png").stat().st_size > 10_000
 
-
-def test_a_fit_stopped_by_ctrl_c_goes_on_where_it_stopped(tmp_path: Path, measured: tuple[Path, Summary]) -> None:
-    _, summary = measured
-    out = tmp_path / "fit"
-    command = ["fit", *SCENE, "--target", f"runout_m={summary.runout_m!r}", *VARY, "--coarse", "2", "--max-runs", "3",
-               "--jobs", "1", str(out)]
-    # As from a terminal: a test session started in the background has SIGINT ignored, and the
-    # child would inherit that (tests/run/test_interrupt.py).
-    process = subprocess.Popen([sys.executable, "-m", "foampile", *command], stdout=subprocess.DEVNULL,
-                               stderr=subprocess.PIPE, text=True,
-                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    second = out / "friction_angle=38.5"  # the coarse sweep's second case, run after the first (--jobs 1)
-    deadline = time.monotonic() + 300
-    while time.monotonic() < deadline:
-        log = second / "log.interFoam"
-        if log.is_file() and "\nTime = 0.2" in log.read_text(errors="replace"):
-            break
-        time.sleep(0.2)
-    else:
-        process.kill()
-        pytest.fail("the second case did not get going")
-    process.send_signal(signal.SIGINT)
-    _, err = process.communicate(timeout=120)
-    assert process.returncode == 130 and "interrupted" in err, err
-    first = json.loads((out / "friction_angle=31.5" / "sweep-status.json").read_text())
-    assert first["status"] == "at_rest"
-    assert json.loads((second / "sweep-status.json").read_text())["status"] == "interrupted"
-    assert not record_of(out)["finished"]
-
-    foampile(*command)
-    record = record_of(out)
-    assert record["finished"] and record["runs"] == 3 and record["runs_this_time"] == 2  # the first is not run again
-    assert json.loads((out / "friction_angle=31.5" / "sweep-status.json").read_text()) == first
-    # The interrupted case went on from its last written time: its record of the steps has two segments.
-    assert len(list((second / "postProcessing" / "grainsAtRest").iterdir())) == 2

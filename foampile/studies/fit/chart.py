@@ -117,8 +117,13 @@ def plot_best_deposit(path: Path, out_dir: Path, observations: Sequence[Observat
     for ax, observation, outcome in zip(axes[:, 0], observations, best.cases):
         pile = observation.scene.pile
         x, h = read_final_profile(out_dir / outcome.case)
+        measured_top = max([float(h.max()), observation.targets.get("final_height_m", 0.0),
+                            float(observation.profile.h.max()) if observation.profile is not None else 0.0])
+        # A tall pile would squeeze the deposit, the subject here, to a sliver: cut the pile off above it.
+        top = pile.height if pile.height <= 2 * measured_top else 1.6 * measured_top
+        cut = f", cut off: H = {pile.height * CM:.3g} cm" if top < pile.height else ""
         ax.fill([0, pile.length * CM, pile.length * CM, 0], [0, 0, pile.height * CM, pile.height * CM], color="0.88",
-                label="initial pile")
+                label=f"initial pile{cut}")
         ax.plot(x * CM, h * CM, color="C0", lw=1.8, label=f"best run ({outcome.case})")
         ax.plot([outcome.runout_m * CM], [0], marker="|", ms=14, color="C0")
         reach = max(outcome.runout_m, pile.length)
@@ -132,7 +137,7 @@ def plot_best_deposit(path: Path, out_dir: Path, observations: Sequence[Observat
         if "final_height_m" in observation.targets:
             ax.axhline(observation.targets["final_height_m"] * CM, color="k", ls="--", lw=0.8, label="measured height")
         ax.set_xlim(0, reach * CM * 1.12)
-        ax.set_ylim(0, pile.height * CM * 1.1)
+        ax.set_ylim(0, top * CM * 1.1)
         ax.set_aspect("equal")
         ax.set_xlabel("r [cm] (from the axis)" if observation.scene.geometry.kind == "axisymmetric" else "x [cm]")
         ax.set_ylabel("h [cm]")
