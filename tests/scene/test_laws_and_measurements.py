@@ -70,6 +70,18 @@ def test_a_bad_profile_csv_is_refused_naming_the_line(tmp_path: Path, text: str,
         read_profile_csv(write(tmp_path / "bad.csv", text))
 
 
+def test_a_profile_says_the_kind_of_scene_it_was_measured_in(tmp_path: Path) -> None:
+    assert read_profile_csv(write(tmp_path / "p.csv", PROFILE)).kind is None  # when it does not say
+    cone = write(tmp_path / "cone.csv", "# kind: axisymmetric\n" + PROFILE)
+    assert read_profile_csv(cone).kind == "axisymmetric"
+    with pytest.raises(FoampileError, match="line 1: kind 'cone' is not allowed: choose one of plane, axisymmetric, slot"):
+        read_profile_csv(write(tmp_path / "bad.csv", "# kind: cone\n" + PROFILE))
+    # A scene of another kind refuses it at load; its own kind takes it.
+    with pytest.raises(ConfigError, match="was measured in a axisymmetric scene.*this scene is plane"):
+        load_scene(preset="case-i", overrides=[f"experiment.profile={str(cone)!r}"])
+    assert load_scene(preset="lube2004-sand", overrides=[f"experiment.profile={str(cone)!r}"]).experiment.profile
+
+
 def test_a_relative_profile_path_is_resolved_against_the_scene_file(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

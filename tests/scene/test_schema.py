@@ -124,3 +124,12 @@ def test_a_presets_description_states_no_value_a_key_can_change(preset: str) -> 
     # "phi = 34 deg" would still be read after --set grains.friction_angle=38.75.
     scene = load_scene(preset=preset, overrides=["grains.friction_angle=38.75", "pile.height=0.2"])
     assert scene.description and not any(ch.isdigit() for ch in scene.description), scene.description
+
+
+def test_a_keys_type_is_what_it_holds() -> None:
+    from foampile.scene.validation import key_type
+
+    keys = ("grains.friction_angle", "walls.slip_length", "geometry.slot_cells", "walls.far", "interface.semi_implicit",
+            "name")
+    assert [key_type(k) for k in keys] == ["number", "number", "whole number", "choice", "true/false", "text"]
+    assert key_type("grains") is None and key_type("grains.nope") is None and key_type("nope.x") is None
