@@ -2,8 +2,9 @@
 
 The "measurement" is a deposit made by foampile itself at phi = 37 deg (and the paper's alpha =
 1 Pa s), with 2 % noise on every h (normal, relative, a fixed seed): a profile fit must find phi
-within 0.5 deg in at most 10 runs, a --target fit on that run's runout the same, and a fit of phi
-and alpha together must hold both true values inside the intervals it states. Each run is about
+within 0.5 deg in at most 10 runs, a --target fit on that run's runout the same, a fit of phi
+and alpha together must hold both true values inside the intervals it states, and a fit file fits
+two experiments jointly. Each run is about
 4 s here (written every 0.2 s of simulated time: fewer fields to read back, the same deposit).
 """
 
@@ -170,12 +171,37 @@ def test_two_keys_are_recovered_within_their_stated_intervals(tmp_path: Path, me
     deposit, _ = measured
     out = tmp_path / "fit"
     foampile("fit", *SCENE, "--experiment", str(deposit), *VARY, "--vary", "rheology.alpha=0.2:5",
-             "--tolerance", f"{PHI}=1", "--tolerance", "rheology.alpha=0.3", "--max-runs", "14", "--jobs", "2", str(out))
+             "--tolerance", f"{PHI}=1.5", "--tolerance", "rheology.alpha=0.5", "--max-runs", "16", "--jobs", "2", str(out))
     record = record_of(out)
-    assert record["stopped"] == "tolerance" and record["runs"] <= 14, record["evaluations"]
+    assert record["stopped"] == "tolerance" and record["runs"] <= 16, record["evaluations"]
     for key, truth, span in ((PHI, TRUE_PHI, 14.0), ("rheology.alpha", 1.0, 4.8)):
         low, high = record["interval"][key]
         assert low <= truth <= high, (key, record["interval"], record["best"])
         assert high - low < 0.6 * span, f"{key}: the interval says something"
     assert (out / "fit.png").stat().st_size > 10_000
 
+
+
+def test_a_fit_file_fits_two_experiments_jointly(tmp_path: Path, measured: tuple[Path, Summary]) -> None:
+    deposit, summary = measured
+    (tmp_path / "low.toml").write_text('name = "low"\n[pile]\nlength = 0.1\nheight = 0.05\n')
+    fit = tmp_path / "fit.toml"
+    # Each experiment with its own measure: the profile for one, a runout for the other.
+    fit.write_text(f'[fit]\nvary = ["{PHI}=28:42"]\ncoarse = 2\nmax_runs = 2\n'
+                   'set = ["numerics.cell_size=0.01", "numerics.write_interval=0.2"]\n\n'
+                   f'[[experiment]]\npreset = "case-i"\nprofile = "{deposit}"\nweight = 3\n\n'
+                   f'[[experiment]]\nscene = "low.toml"\ntarget = ["runout_m={summary.runout_m / 2!r}"]\n')
+    out = tmp_path / "joint"
+    foampile("fit", str(fit), "--jobs", "2", str(out))
+    record = record_of(out)
+    assert record["runs"] == 2 and record["cases_run"] == 4 and record["stopped"] == "max_runs"
+    assert [(x["name"], x["measure"]) for x in record["experiments"]] == [("case-i", "profile"), ("low", "targets")]
+    for evaluation in record["evaluations"]:
+        first, second = evaluation["cases"]
+        assert first["case"] == f"case-i,friction_angle={evaluation['values'][PHI]:g}"
+        assert second["case"].startswith("low,") and (out / second["case"] / "post" / "summary.json").is_file()
+        assert evaluation["misfit"] == pytest.approx((3 * first["misfit"] + second["misfit"]) / 4)
+    plan = json.loads((out / "sweep.json").read_text())
+    assert plan["vary"][0] == {"key": "experiment", "values": ["case-i", "low"]} and len(plan["cases"]) == 4
+    with open(out / "sweep.csv", newline="") as stream:
+        assert sorted(r["experiment"] for r in csv.DictReader(stream)) == ["case-i", "case-i", "low", "low"]

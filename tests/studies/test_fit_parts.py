@@ -153,6 +153,11 @@ def test_a_fit_file_says_what_to_fit_and_the_command_line_does_not_repeat_it(tmp
     assert [o.weight for o in spec.observations] == [2.0, 1.0] and spec.observations[1].uncertainty == 0.05
     assert all(o.scene.numerics.cell_size == 0.01 and o.scene.numerics.write_interval == 0.2 for o in spec.observations)
     assert spec.measure == "runout" and spec.predictions[0].name == "tall"
+    # Each experiment's default measure: its profile, or its targets.
+    fit.write_text(fit.read_text().replace('measure = "runout"\n', ""))
+    mixed = build_spec(read_fit_file(fit))
+    assert [o.measure for o in mixed.observations] == ["profile", "targets"]
+    assert mixed.measure == "profile (case-i); targets (tall-glass)"
     assert "--vary: the fit file" in refused(capsys, tmp_path, str(fit), *PHI_VARY)
 
 

@@ -181,7 +181,7 @@ class Evaluator:
     def _outcome(self, observation: Observation, point: Point, summary: Summary, run_now: bool) -> CaseOutcome:
         case_dir = self.out_dir / point.name
         comparison = comparison_of(observation, case_dir, summary)
-        value = misfit(comparison, self.spec.measure, tuple(observation.targets))
+        value = misfit(comparison, observation.measure, tuple(observation.targets))
         return CaseOutcome(observation.name, point.name, value, comparison.profile_l1, comparison.errors,
                            summary.runout_m, summary.final_height_m, summary.wall_time_s, _elapsed(case_dir), run_now)
 

@@ -33,6 +33,7 @@ class ExperimentEntry:
     weight: float = 1.0
     uncertainty: float | None = None
     kind: str | None = None  # the kind of scene the measurement was made in, when stated
+    measure: str | None = None  # this experiment's own measure (a fit file's); else the fit's
 
 
 @dataclass(frozen=True)
@@ -86,7 +87,8 @@ def _check_keys(where: str, table: Mapping[str, Any], known: tuple[str, ...]) ->
 
 
 _FIT_KEYS = ("vary", "tolerance", "measure", "max_runs", "coarse", "set", "predict")
-_EXPERIMENT_KEYS = ("name", "scene", "preset", "set", "profile", "citation", "target", "weight", "uncertainty", "kind")
+_EXPERIMENT_KEYS = ("name", "scene", "preset", "set", "profile", "citation", "target", "weight", "uncertainty", "kind",
+                    "measure")
 
 
 def _experiment(path: Path, index: int, table: Any) -> ExperimentEntry:
@@ -101,7 +103,7 @@ def _experiment(path: Path, index: int, table: Any) -> ExperimentEntry:
     profile = table.get("profile")
     if profile is not None and not isinstance(profile, str):
         raise ConfigError(f"{where}: profile must be the path of a CSV")
-    for text in ("name", "citation", "kind"):
+    for text in ("name", "citation", "kind", "measure"):
         if text in table and not isinstance(table[text], str):
             raise ConfigError(f"{where}: {text} must be text")
     return ExperimentEntry(
@@ -116,6 +118,7 @@ def _experiment(path: Path, index: int, table: Any) -> ExperimentEntry:
         uncertainty=(_number(f"{where}: uncertainty", table["uncertainty"], positive=True)
                      if "uncertainty" in table else None),
         kind=table.get("kind"),
+        measure=table.get("measure"),
     )
 
 

@@ -57,7 +57,7 @@ def _experiments_json(spec: FitSpec) -> list[dict[str, Any]]:
     return [{"name": o.name, "scene": str(o.base.config) if o.base.config else f"preset {o.base.preset}",
              "sets": list(o.base.sets), "citation": o.citation,
              "profile": str(o.profile.path) if o.profile is not None else None, "targets": o.targets,
-             "weight": o.weight, "uncertainty": o.uncertainty} for o in spec.observations]
+             "weight": o.weight, "uncertainty": o.uncertainty, "measure": o.measure} for o in spec.observations]
 
 
 class _Recorder:

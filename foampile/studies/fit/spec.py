@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Sequence
 
@@ -87,6 +87,7 @@ class Observation:
     uncertainty: float | None = None
     # The profile came with the fit (not in the scene's [experiment]): each case gets a copy attached.
     attach_profile: bool = False
+    measure: str = "profile"  # what of it the misfit compares (misfit.py)
 
 
 @dataclass(frozen=True)
@@ -102,7 +103,7 @@ class Prediction:
 class FitSpec:
     keys: tuple[FitKey, ...]
     observations: tuple[Observation, ...]
-    measure: str
+    measure: str  # the experiments' measure, or each one's ("profile (case-i); targets (tall)")
     max_runs: int
     coarse: int
     predictions: tuple[Prediction, ...]
@@ -277,22 +278,29 @@ def _observation(entry: ExperimentEntry, request: FitRequest, keys: Sequence[Fit
     if profile is not None and not (profile.h > 0).any():
         raise ConfigError(f"{where}experiment profile {profile.path}: h is 0 everywhere: there is no deposit to fit")
     name = entry.name or scene.name
-    return Observation(name, base, scene, profile, citation, targets, entry.weight, entry.uncertainty, attach)
+    observation = Observation(name, base, scene, profile, citation, targets, entry.weight, entry.uncertainty, attach)
+    return replace(observation, measure=_measure(entry.measure or request.measure, observation, where))
 
 
-def _measure(request: FitRequest, observations: Sequence[Observation]) -> str:
-    measure = request.measure
-    if measure is None:
-        measure = "profile" if all(o.profile is not None for o in observations) else "targets"
+def _measure(given: str | None, observation: Observation, where: str) -> str:
+    """The experiment's measure: the one given, else its profile's if it has one, else its targets'."""
+    measure = given or ("profile" if observation.profile is not None else "targets")
     if measure not in MEASURES:
-        raise ConfigError(f"--measure {measure!r} is not allowed: choose one of {', '.join(MEASURES)}")
-    for o in observations:
-        lacking = (measure == "profile" and o.profile is None) or (measure == "targets" and not o.targets) or any(
-            q not in o.targets and o.profile is None for q in MEASURE_TARGETS.get(measure, ()))
-        if lacking:
-            has = ("a profile" if o.profile is not None else "") or ("targets " + ", ".join(o.targets))
-            raise ConfigError(f"--measure {measure}: the experiment {o.name} cannot give it (it has {has})")
+        raise ConfigError(f"{where}--measure {measure!r} is not allowed: choose one of {', '.join(MEASURES)}")
+    o = observation
+    lacking = (measure == "profile" and o.profile is None) or (measure == "targets" and not o.targets) or any(
+        q not in o.targets and o.profile is None for q in MEASURE_TARGETS.get(measure, ()))
+    if lacking:
+        has = ("a profile" if o.profile is not None else "") or ("targets " + ", ".join(o.targets))
+        raise ConfigError(f"{where}--measure {measure}: the experiment {o.name} cannot give it (it has {has})")
     return measure
+
+
+def _describe(observations: Sequence[Observation]) -> str:
+    measures = {o.measure for o in observations}
+    if len(measures) == 1:
+        return measures.pop()
+    return "; ".join(f"{o.measure} ({o.name})" for o in observations)
 
 
 def _predictions(texts: Sequence[str], keys: Sequence[FitKey]) -> tuple[Prediction, ...]:
@@ -337,7 +345,7 @@ def build_spec(request: FitRequest) -> FitSpec:
     coarse = request.coarse or DEFAULT_COARSE
     if not 2 <= coarse <= 20:
         raise ConfigError(f"--coarse {coarse}: allowed from 2 to 20 points")
-    spec = FitSpec(keys, tuple(observations), _measure(request, observations), request.max_runs or DEFAULT_MAX_RUNS,
+    spec = FitSpec(keys, tuple(observations), _describe(observations), request.max_runs or DEFAULT_MAX_RUNS,
                    coarse, _predictions(request.predict, keys), request)
     if spec.max_runs < spec.coarse_runs:
         raise ConfigError(f"--max-runs {spec.max_runs}: the coarse sweep alone takes {spec.coarse_runs} runs:"
