@@ -92,11 +92,12 @@ def test_a_noisy_profile_gives_phi_within_half_a_degree_in_ten_runs(tmp_path: Pa
     deposit, _ = measured
     out = tmp_path / "fit"
     command = ["fit", *SCENE, "--experiment", str(deposit), *VARY, "--max-runs", "10", "--jobs", "2", str(out)]
-    # Ctrl-C in the coarse sweep's second pair of runs (two at a time): the first pair is done.
-    first, third = out / "friction_angle=29.75", out / "friction_angle=36.75"
-    interrupt_while_running(command, third)
-    done = status(first)
-    assert done["status"] == "at_rest" and status(third)["status"] == "interrupted"
+    # Ctrl-C in the coarse sweep's last run: two run at a time, so the last starts when the first two
+    # are both done.
+    first, second, last = (out / f"friction_angle={v}" for v in ("29.75", "33.25", "40.25"))
+    interrupt_while_running(command, last)
+    done = [status(first), status(second)]
+    assert [d["status"] for d in done] == ["at_rest", "at_rest"] and status(last)["status"] == "interrupted"
     assert not record_of(out)["finished"]
 
     said = foampile(*command).stdout
@@ -105,8 +106,8 @@ def test_a_noisy_profile_gives_phi_within_half_a_degree_in_ten_runs(tmp_path: Pa
     assert record["runs"] <= 10 and abs(best - TRUE_PHI) <= 0.5, record["evaluations"]
     # ... having gone on where it stopped: the cases done were not run again, the one interrupted
     # went on from its last written time (its record of the steps has two segments).
-    assert record["runs_this_time"] == record["runs"] - 2 and status(first) == done
-    assert len(list((third / "postProcessing" / "grainsAtRest").iterdir())) == 2
+    assert record["runs_this_time"] <= record["runs"] - 2 and [status(first), status(second)] == done
+    assert len(list((last / "postProcessing" / "grainsAtRest").iterdir())) == 2
     low, high = record["interval"][PHI]
     assert low <= TRUE_PHI <= high and high - low < 4, "the interval holds the truth and says something"
     assert f"{PHI} = {best:g} deg" in said and "fit.json" in said
