@@ -33,7 +33,6 @@ from hypothesis import strategies as st
 
 from foampile.case import read_case, write_case
 from foampile.cli import main
-from foampile.openfoam import files
 from foampile.openfoam.install import OpenFOAMInstall
 from foampile.results import post_process
 from foampile.run import Status
@@ -42,6 +41,7 @@ from foampile.scene import load_scene, scene_to_toml
 from foampile.studies import Axis, Base, SweepPlan, parse_vary
 from foampile.studies.fit import DEPOSIT_PNG, FIT_JSON, FIT_PNG, FitRecord
 from foampile.studies.grid import build_grid
+from support.foam import nonuniform_list
 
 LIBRARY = Path("/nonexistent/libfoampile.so")
 TINY = ["numerics.cell_size=0.01"]  # Case I at 10 mm: 540 cells
@@ -71,11 +71,18 @@ def _ran_case(case: Path) -> None:
     (case / TIME).mkdir()
     text = (case / "0" / "alpha.grains").read_text()
     text = text.replace("internalField   uniform 0;",
-                        "internalField   " + files.nonuniform_list("scalar", [f"{a:g}" for a in alpha]) + ";")
+                        "internalField   " + nonuniform_list("scalar", [f"{a:g}" for a in alpha]) + ";")
     assert "nonuniform" in text
     (case / TIME / "alpha.grains").write_text(text)
     for name in ("U", "p_rgh"):
         shutil.copy(case / "0" / name, case / TIME / name)
+    # The grainsAtRest record of those 10 steps, slowing to rest (the function object's columns).
+    table = case / "postProcessing" / "grainsAtRest" / "0" / "grainsAtRest.dat"
+    table.parent.mkdir(parents=True)
+    volume = pile.length * pile.height
+    table.write_text("# Time\tkineticEnergy\tgrainVolume\tpeakSpeed\tfront\tatRest\n" + "".join(
+        f"{float(TIME) * (k + 1) / 10:g}\t{1e-3 / (k + 1):g}\t{volume:g}\t{0.2 / (k + 1):g}\t{pile.length:g}\t{int(k == 9)}\n"
+        for k in range(10)))
     write_run_record(case, RunRecord(status=Status.AT_REST, simulated_time_s=float(TIME), steps=10,
                                      wall_time_s=1.0, time_to_rest_s=0.4, cells=mesh.cells))
 
@@ -85,7 +92,8 @@ def workspace(tmp_path_factory: pytest.TempPathFactory) -> Path:
     root = tmp_path_factory.mktemp("workspace")
     scene = load_scene(preset="case-i", overrides=TINY)
     (root / "scene.toml").write_text(scene_to_toml(scene))
-    case = write_case(scene, root / CASE, LIBRARY)
+    case = root / CASE
+    write_case(scene, case, LIBRARY)
     _ran_case(case)
     post_process(case, report=lambda message: None)
     sweep = root / SWEEP

@@ -11,25 +11,26 @@ import json
 import os
 import shutil
 import stat
-import tempfile
 from pathlib import Path
 
+from ..atomic import replace_folder, staging_folder
 from ..errors import ConfigError, FoampileError
-from ..openfoam.files import write_text
+from ..openfoam.files import write_text, written_times
 from ..scene import ResolvedScene, Scene, mesh_for, resolve
 from .experiment import attach_scene_experiment
 from .lock import case_lock
 from .render import CASE_FILE, render_case
 
 
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
 def check_target(case_dir: Path, force: bool) -> None:
-    """Refuse a target that is not a new folder, an empty one, or (with ``force``) a foampile case."""
+    """Refuse a target that is not a new folder, an empty one, or (with ``force``) a foampile case,
+    or whose path OpenFOAM's tools would refuse."""
+    where = Path(os.path.abspath(case_dir))
+    if (bad := next((c for c in str(where) if c.isspace() or c in "\"'"), None)) is not None:
+        raise FoampileError(
+            f"{where}: the case's path holds {'a space' if bad == ' ' else repr(bad)}, which OpenFOAM's tools refuse"
+            " in a file name (fileName::stripInvalid): choose a folder whose path has none"
+        )
     if case_dir.is_symlink():
         raise FoampileError(f"{case_dir} is a symbolic link: give the folder itself, or another name")
     if not case_dir.exists():
@@ -86,8 +87,9 @@ def check_memory(scene: Scene) -> None:
         )
 
 
-def write_case(scene: Scene, case_dir: Path, library: Path, *, force: bool = False) -> Path:
-    """Resolve the scene and render its case into ``case_dir``.
+def write_case(scene: Scene, case_dir: Path, library: Path, *, force: bool = False) -> ResolvedScene:
+    """Resolve the scene, render its case into ``case_dir``, and return the resolved scene (what
+    ``read_case`` will read back from the case).
 
     An existing folder is refused unless it is empty, or a foampile case and ``force`` is given
     (and no other foampile process works in it): nothing else is ever replaced, and the old case
@@ -96,31 +98,35 @@ def write_case(scene: Scene, case_dir: Path, library: Path, *, force: bool = Fal
     check_memory(scene)
     case_dir = Path(case_dir)
     check_target(case_dir, force)
-    files = render_case(resolve(scene), library)
-    case_dir.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{case_dir.name}.", dir=case_dir.parent))
+    resolved = resolve(scene)
+    files = render_case(resolved, library)
+    staging = staging_folder(case_dir)
     try:
-        # mkdtemp makes a private folder; a case is an ordinary one, as the user's umask says.
-        staging.chmod(0o777 & ~_umask())
         for name, text in files.items():
             write_text(staging / name, text)
         allrun = staging / "Allrun"
-        allrun.chmod(allrun.stat().st_mode | ((stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH) & ~_umask()))
+        allrun.chmod(allrun.stat().st_mode | (stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH) & staging.stat().st_mode)
         attach_scene_experiment(staging, scene.experiment)
         if case_dir.exists() and any(case_dir.iterdir()):
             with case_lock(case_dir, "setup --force"):
-                old = Path(tempfile.mkdtemp(prefix=f".{case_dir.name}.replaced.", dir=case_dir.parent))
-                os.replace(case_dir, old / case_dir.name)
-                os.replace(staging, case_dir)
-            shutil.rmtree(old)
+                replace_folder(staging, case_dir)
         else:
-            if case_dir.exists():
-                case_dir.rmdir()
-            os.replace(staging, case_dir)
+            replace_folder(staging, case_dir)
     finally:
         if staging.exists():
             shutil.rmtree(staging)
-    return case_dir
+    return resolved
+
+
+def require_times(case_dir: Path) -> list[str]:
+    """The case's written times, 0/ (the initial fields) at least; one line saying what to do if none."""
+    times = written_times(case_dir)
+    if not times:
+        raise FoampileError(
+            f"{case_dir} has no 0/ folder (the initial fields) nor any later time to start from:"
+            " set the case up again with `foampile setup --force`"
+        )
+    return times
 
 
 def is_case(folder: Path) -> bool:

@@ -8,15 +8,19 @@ and ``case.json`` records the resolved scene (mesh, every "auto" value, threshol
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import numbers
 from pathlib import Path
 from typing import Any
 
 import jinja2
 
 from .._version import __version__
+from ..openfoam.files import foam_number
 from ..resources import templates_dir
-from ..scene import GRAVITY, ResolvedScene, scene_to_toml
+from ..scene import GRAVITY, ResolvedScene, Scene, scene_to_toml
+from .experiment import PROFILE_COPY
 
 PHASE_NAME = "grains"
 ALPHA_FIELD = f"alpha.{PHASE_NAME}"
@@ -24,8 +28,17 @@ CASE_FILE = "case.json"
 SCENE_TOML = "scene.toml"
 
 
+def _foam_value(value: Any) -> Any:
+    """Every ``{{ }}`` of every template passes here: a number is written exactly, in the one form
+    OpenFOAM and case.json share, so a dictionary holds what case.json records."""
+    if isinstance(value, float) or (isinstance(value, numbers.Real) and not isinstance(value, (bool, int))):
+        return foam_number(value)
+    return value
+
+
 def _environment() -> jinja2.Environment:
     return jinja2.Environment(
+        finalize=_foam_value,
         loader=jinja2.FileSystemLoader(str(templates_dir())),
         undefined=jinja2.StrictUndefined,
         keep_trailing_newline=True,
@@ -50,7 +63,6 @@ def render_context(resolved: ResolvedScene, library: Path) -> dict[str, Any]:
         "alpha_field": ALPHA_FIELD,
         "gravity": GRAVITY,
         "air_kinematic_viscosity": scene.air.viscosity / scene.air.density,
-        "initial_delta_t": f"{resolved.initial_time_step:.3g}",
     }
 
 
@@ -66,6 +78,15 @@ def _case_file_name(template_name: str) -> str:
     return template_name.replace("0/alpha.grains", f"0/{ALPHA_FIELD}")
 
 
+def _as_the_case_keeps_it(scene: Scene) -> Scene:
+    """The scene with its measured profile pointing at the copy the case keeps beside scene.toml (a
+    relative path in a scene file is read against the file's folder), so that the file reproduces
+    the case after the original CSV has moved."""
+    if not scene.experiment.profile:
+        return scene
+    return dataclasses.replace(scene, experiment=dataclasses.replace(scene.experiment, profile=PROFILE_COPY))
+
+
 def render_case(resolved: ResolvedScene, library: Path) -> dict[str, str]:
     """The case's text files, {relative path: content}; pure (no file system writes)."""
     env = _environment()
@@ -79,6 +100,6 @@ def render_case(resolved: ResolvedScene, library: Path) -> dict[str, str]:
         if text.strip():
             files[_case_file_name(name)] = text
     files[CASE_FILE] = json.dumps(resolved.to_json(), indent=2) + "\n"
-    files[SCENE_TOML] = scene_to_toml(resolved.scene)
+    files[SCENE_TOML] = scene_to_toml(_as_the_case_keeps_it(resolved.scene))
     files["case.foam"] = ""
     return files

@@ -14,20 +14,20 @@
 
 from __future__ import annotations
 
-import csv
 import datetime
-import json
+import os
 import shutil
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from .._version import __version__
+from ..atomic import replace_folder, staging_folder
 from ..errors import FoampileError
-from ..scene import LAWS
-from ..studies import ASPECT_RATIO, STUDY_CSV, STUDY_JSON, STUDY_PNG, SweepPlan, setting_label
+from ..scene import law_kind, laws_for
+from ..studies import ASPECT_RATIO, STUDY_CSV, STUDY_PNG, StudyResult, SweepPlan, read_study
 from .collection import Collection, Run, load_collection, scene_dict, scene_value
-from .figures import (Figure, aspect_kind, distinct_measurements, plot_aspect_ratio, plot_final_profiles, plot_history,
-                      plot_trend)
+from .figures import (Figure, aspect_caption, aspect_kind, distinct_measurements, plot_aspect_ratio, plot_final_profiles,
+                      plot_history, plot_trend)
 from .fit_section import best_cases, fit_command, fit_figures
 from .snapshots import plot_snapshots
 from .tables import results_table, write_results_csv
@@ -57,15 +57,18 @@ def _sweep_command(plan: SweepPlan, folder: str) -> str:
     return f"foampile sweep {base}{sets}{vary}{keep} --jobs {plan.jobs}{ranks} {folder}"
 
 
-def _prepare_output(out_dir: Path) -> None:
-    """Create the report folder, or clear the figures of an earlier report there; refuse any other folder."""
+def _check_output(out_dir: Path) -> None:
+    """Refuse a report folder that holds anything but an earlier report."""
+    if out_dir.exists() and not out_dir.is_dir():
+        raise FoampileError(f"{out_dir} is a file, not a folder: choose another -o folder")
     if out_dir.exists() and any(out_dir.iterdir()):
         index = out_dir / INDEX
         if not index.is_file() or GENERATOR.split(" ")[0] not in index.read_text(errors="replace")[:2000]:
             raise FoampileError(f"{out_dir} exists and is not a foampile report: choose another -o folder")
-        for old in list(out_dir.glob("*.png")) + [out_dir / RESULTS_CSV]:
-            old.unlink(missing_ok=True)
-    out_dir.mkdir(parents=True, exist_ok=True)
+
+
+def _generated(name: str) -> bool:
+    return name.endswith(".png") or name in (INDEX, RESULTS_CSV)
 
 
 def _safe_file_name(name: str) -> str:
@@ -85,14 +88,38 @@ def write_report(
     """Write ``out_dir/index.html``, its figures and ``results.csv``; returns the HTML's path.
 
     ``experiment`` (a CSV of x_m, h_m with ``citation`` or its own citation line) is compared with
-    every run in place of the measurements attached to the cases.
+    every run in place of the measurements attached to the cases. The report is made in a folder
+    beside ``out_dir`` and put in its place when complete: a failure leaves the earlier report (or
+    nothing), never half of one. Files of the user's in an earlier report's folder are kept.
     """
     out_dir = Path(out_dir)
     collection = load_collection([Path(d) for d in dirs], experiment, citation)
-    runs = collection.with_results
-    if not runs:
+    if not collection.with_results:
         raise FoampileError("no run to report has results: " + "; ".join(f"{r.name}: {r.status}" for r in collection.runs))
-    _prepare_output(out_dir)
+    _check_output(out_dir)
+    staging = staging_folder(out_dir)
+    try:
+        _write_report(collection, [Path(d) for d in dirs], staging, title, dead_zone_speed, report)
+        moved = []
+        for kept in out_dir.iterdir() if out_dir.is_dir() else ():
+            if not _generated(kept.name) and not (staging / kept.name).exists():
+                os.replace(kept, staging / kept.name)
+                moved.append(kept.name)
+        try:
+            replace_folder(staging, out_dir)
+        except BaseException:
+            for name in moved:  # back where they were, before the staging folder goes
+                os.replace(staging / name, out_dir / name)
+            raise
+    finally:
+        if staging.exists():
+            shutil.rmtree(staging)
+    return out_dir / INDEX
+
+
+def _write_report(collection: Collection, dirs: Sequence[Path], out_dir: Path, title: str | None,
+                  dead_zone_speed: float | None, report: Callable[[str], None]) -> None:
+    runs = collection.with_results
 
     figures: list[Figure] = []
     figures.append(Figure(plot_final_profiles(out_dir / "final_profiles.png", collection), "Final deposits",
@@ -106,21 +133,8 @@ def write_report(
         file, aspect_fit = plot_aspect_ratio(out_dir / "aspect_ratio.png", collection)
         fitted = (f"Fitted to these {aspect_fit.points} runs: (l_inf - L)/L ~ a^{aspect_fit.runout_exponent:.2f}"
                   + (f", H/h_inf ~ a^{aspect_fit.height_exponent:.2f} (a >= 1)." if aspect_fit.height_exponent is not None else "."))
-        if aspect_kind(runs) == "axisymmetric":
-            about = ("Axisymmetric columns (L = r_0, the cylinder's radius; l_inf = r_inf, the deposit's radius), "
-                     "log axes. Lube et al. (2004): (r_inf - r_0)/r_0 = 1.24 a below a = 1.7 and 1.6 a^(1/2) above, "
-                     "with a +/- 20 % band, each branch where it applies; their height law h_inf/r_0 = 0.88 a^(1/6) "
-                     "and Lajeunesse et al.'s (2004) plateau h_inf/r_0 = 0.74 above a = 0.74, drawn as H/h_inf; "
-                     "below a = 0.74 the summit is untouched, h_inf = H. Lajeunesse et al.'s runout regimes "
-                     "(linear below a of about 3, a^(1/2) above) are drawn with the level fitted to these runs "
-                     "and compare slopes only.")
-        else:
-            about = ("Log axes. Glass-bead laws (Lajeunesse et al. 2005, Lube et al. 2005) with their +/- 20 % band "
-                     "in the range of a where each applies; Balmforth & Kerswell (2005) published only exponents "
-                     "(wide channel: 0.9 +/- 0.1 and 0.6; narrow slot: 0.65 +/- 0.05 and 0.5), so their lines "
-                     "are drawn with the level fitted to these runs and compare slopes only; shaded: the "
-                     "exponent's stated uncertainty.")
-        figures.append(Figure(file, "Runout and height against the aspect ratio", f"{about} {fitted}"))
+        figures.append(Figure(file, "Runout and height against the aspect ratio",
+                              f"{aspect_caption(aspect_kind(runs))} {fitted}"))
     if len(runs) >= 2 and len(trend_keys) == 1:
         key = trend_keys[0]
         figures.append(Figure(plot_trend(out_dir / "trend.png", collection, key), f"Runout and final height against {key}",
@@ -131,9 +145,9 @@ def write_report(
                           "cylinder, rho g pi L^2 H^2 / 2, for an axisymmetric column). The front is the "
                           "farthest cell in the grains (alpha > 0.5) at every time step, from post/history.csv; it runs "
                           "ahead of the runout, which counts only a deposit thicker than the runout threshold."))
-    figures += _study_figures([Path(d) for d in dirs], out_dir)
-    figures += fit_figures([Path(d) for d in dirs], out_dir, report)
-    for r in _snapshot_runs(runs, [Path(d) for d in dirs]):
+    figures += _study_figures(dirs, out_dir)
+    figures += fit_figures(dirs, out_dir, report)
+    for r in _snapshot_runs(runs, dirs):
         file, times, threshold = plot_snapshots(out_dir / f"snapshots_{_safe_file_name(r.name)}.png", r, dead_zone_speed)
         figures.append(Figure(file, f"Snapshots: {r.label}",
                               f"Grain fraction (colour), grain velocity (arrows, one scale for the three times) and the "
@@ -152,12 +166,12 @@ def write_report(
         openfoam_versions=", ".join(versions), header=header, rows=rows, figures=figures,
         commands=[fit_command(d) or _sweep_command(plan, str(d)) for d, plan in collection.sweeps],
         runs=collection.runs, varied=collection.varied, measurements=measurements,
-        laws=[(lw, lw.describe()) for lw in LAWS if lw.kind in _law_kinds(runs)], threshold_note=_threshold_note(runs),
+        laws=[(lw, lw.describe()) for kind in sorted({law_kind(r.summary.kind) for r in runs})  # type: ignore[union-attr]
+              for lw in laws_for(kind)],
+        threshold_note=_threshold_note(runs),
         results_csv=RESULTS_CSV,
     )
-    index = out_dir / INDEX
-    index.write_text(html)
-    return index
+    (out_dir / INDEX).write_text(html)
 
 
 def _snapshot_runs(runs: Sequence[Run], dirs: Sequence[Path]) -> list[Run]:
@@ -167,29 +181,23 @@ def _snapshot_runs(runs: Sequence[Run], dirs: Sequence[Path]) -> list[Run]:
             or r.case_dir.name in best[r.case_dir.parent]]
 
 
-def _percent(value: object) -> str:
-    return "" if value in (None, "") else f"{100 * float(value):+.1f}"  # type: ignore[arg-type]
+def _percent(value: float | None) -> str:
+    return "" if value is None else f"{100 * value:+.1f}"
 
 
-def _study_table(study_csv: Path) -> list[list[str]]:
+def _study_table(study: StudyResult) -> list[list[str]]:
     """What each setting of a study costs and how far it is from the reference: the model-choice table."""
-    with open(study_csv, newline="") as stream:
-        rows = list(csv.DictReader(stream))
     table = [["setting", "status", "cells", "wall time [s]", "cost vs reference", "runout error [%]",
               "height error [%]", "profile L1 [%]"]]
-    reference = min((r for r in rows if r.get("wall_time_s") and r.get("runout_error") not in (None, "")
-                     and float(r["runout_error"]) == 0 and float(r["profile_l1_error"] or 1) == 0),
-                    key=lambda r: float(r["wall_time_s"]), default=None)
-    ref_time = float(reference["wall_time_s"]) if reference else None
-    for r in rows:
-        setting = setting_label(float(r["cell_size_m"]), float(r["max_courant"]), r.get("variant") or "")
-        wall = float(r["wall_time_s"]) if r.get("wall_time_s") else None
+    ref_time = study.reference.wall_time_s
+    for r in study.rows:
+        is_reference = r.label == study.reference.label
         table.append([
-            setting + (" (reference)" if r is reference else ""), r["status"], r.get("cells") or "",
-            f"{wall:.1f}" if wall is not None else "",
-            f"{wall / ref_time:.2g}x" if wall is not None and ref_time else "",
-            _percent(r.get("runout_error")), _percent(r.get("final_height_error")),
-            "" if r.get("profile_l1_error") in (None, "") else f"{100 * float(r['profile_l1_error']):.1f}",
+            r.label + (" (reference)" if is_reference else ""), r.status, "" if r.cells is None else str(r.cells),
+            f"{r.wall_time_s:.1f}" if r.wall_time_s is not None else "",
+            f"{r.wall_time_s / ref_time:.2g}x" if r.wall_time_s is not None and ref_time else "",
+            _percent(r.runout_error), _percent(r.final_height_error),
+            "" if r.profile_l1_error is None else f"{100 * r.profile_l1_error:.1f}",
         ])
     return table
 
@@ -198,33 +206,22 @@ def _study_figures(dirs: Sequence[Path], out_dir: Path) -> list[Figure]:
     """The speed-against-accuracy chart of each `foampile study` folder among ``dirs``, with its table."""
     figures = []
     for d in dirs:
-        if not (d / STUDY_JSON).is_file():
+        study = read_study(d)
+        if study is None:
             continue
-        study = json.loads((d / STUDY_JSON).read_text())
         file = f"study_{_safe_file_name(d.name)}.png"
         shutil.copyfile(d / STUDY_PNG, out_dir / file)
-        ref, choice = study["reference"], study["cheapest_within_tolerance"]
-
-        def setting(row: dict) -> str:
-            variant = f", {row['variant']}" if row.get("variant") else ""
-            return f"{1000 * row['cell_size_m']:g} mm cells, max Courant {row['max_courant']:g}{variant}"
-
-        named = (f"The cheapest run within {100 * study['tolerance']:g} % of the reference in runout and final height: "
-                 f"{setting(choice)}, {choice['wall_time_s']:.1f} s." if choice else
-                 f"No run is within {100 * study['tolerance']:g} % of the reference.")
+        ref, choice = study.reference, study.choice
+        named = (f"The cheapest run within {100 * study.tolerance:g} % of the reference in runout and final height: "
+                 f"{choice.label}, {choice.wall_time_s:.1f} s." if choice else
+                 f"No run is within {100 * study.tolerance:g} % of the reference.")
         figures.append(Figure(file, f"Speed against accuracy: {d.name}",
                               f"Each run's error in runout, final height and profile (L1) against the reference "
-                              f"({setting(ref)}, {ref['wall_time_s']:.1f} s), against its wall time to rest; the dashed "
+                              f"({ref.label}, {ref.wall_time_s:.1f} s), against its wall time to rest; the dashed "
                               f"line is the Pareto front. {named} The table: what each setting costs (serial wall time "
-                              "to rest) and how far it is from the reference (study.csv).",
-                              _study_table(d / STUDY_CSV) if (d / STUDY_CSV).is_file() else None))
+                              f"to rest) and how far it is from the reference ({STUDY_CSV}).",
+                              _study_table(study) if study.rows else None))
     return figures
-
-
-def _law_kinds(runs: Sequence[Run]) -> set[str]:
-    """The kinds of law the runs are compared with: axisymmetric ones for axisymmetric columns,
-    the plane (channel) ones for plane scenes and slots."""
-    return {"axisymmetric" if r.summary and r.summary.kind == "axisymmetric" else "plane" for r in runs}
 
 
 def _default_title(collection: Collection) -> str:

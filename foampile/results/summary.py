@@ -52,6 +52,14 @@ class Summary:
     # runouts those layers give. Defaults, so that a summary written before they existed reads.
     width_spread_m: float | None = None
     runout_spread_m: float | None = None
+    cpu_time_s: float | None = None  # the solver's own, summed over the run's segments
+
+    @property
+    def far_wall_note(self) -> str:
+        """What every line reporting the deposit adds when it lies against the far wall: the runout
+        is then the box's length, not the deposit's (make the domain longer)."""
+        return " (the deposit reaches the far wall: the runout is at least this; make the domain longer)" \
+            if self.far_wall_reached else ""
 
     @property
     def kind(self) -> str:
@@ -139,6 +147,7 @@ def summarise(
         scene=scene_to_dict(resolved.scene),
         width_spread_m=width_spread,
         runout_spread_m=runout_spread,
+        cpu_time_s=record.cpu_time_s if record else None,
     )
 
 

@@ -5,8 +5,9 @@ time step (``progress.Progress``), against the thresholds fixed at setup
 (``scene.FailureLimits``, recorded in the case):
 
 - ``diverged``: a NaN or infinity, a Courant number ten times its limit, grains faster than ten
-  times the free-fall speed from the top of the box, or a time step collapsed below 1e-4 of its
-  cap (interFoam shrinks the step without bound as a solution blows up);
+  times the free-fall speed from the top of the box, a time step collapsed below 1e-4 of its
+  cap (interFoam shrinks the step without bound as a solution blows up), or a grain fraction
+  outside [0, 1] (lost boundedness: what post would refuse);
 - ``volume_drift``: the grain volume has left the initial L x H by more than
   ``numerics.volume_tolerance`` (VOF conserves it to round-off when all is well);
 - ``far_wall``: the bulk of the grains (alpha > 0.5) has reached the far wall, so the domain was too
@@ -63,12 +64,29 @@ def check_step(progress: Progress, limits: FailureLimits, initial_volume: float)
             f"grains reached the far wall (x = {progress.front:.3g} m) at t = {progress.time:g} s:"
             " make the domain longer (domain.length or domain.runout_margin)",
         )
+    if progress.alpha_min < -limits.alpha_tolerance or progress.alpha_max > 1 + limits.alpha_tolerance:
+        return Failure(
+            Status.DIVERGED,
+            f"the grain fraction spans {progress.alpha_min:.4g} to {progress.alpha_max:.4g} at t = {progress.time:g} s,"
+            f" outside [0, 1] by more than {limits.alpha_tolerance:g}: the run lost boundedness (a Courant number too"
+            " large for its step, or too few pressure correctors: docs/model.md, \"The time step\")",
+        )
     return None
 
 
-def creeping(end_time: float, final_peak_speed: float, rest_speed: float) -> Failure:
-    return Failure(
-        Status.CREEPING,
-        f"not at rest by the end-time cap t = {end_time:g} s: peak grain speed {final_peak_speed:.3g} m/s"
-        f" > rest.speed = {rest_speed:.3g} m/s (raise numerics.end_time, or see docs/model.md on creep)",
-    )
+def creeping(progress: Progress, end_time: float, rest_speed: float, rest_duration: float,
+             check_from: float) -> Failure:
+    """Not at rest by the end-time cap, and why, as the run shows it."""
+    where = f"not at rest by the end-time cap t = {end_time:g} s"
+    if progress.steps == 0:
+        why = "the solver took no time step"
+    elif progress.time < check_from:
+        why = (f"the run ended at t = {progress.time:g} s, before rest.check_from = {check_from:.3g} s, from"
+               " when the rest is checked (raise numerics.end_time)")
+    elif progress.peak_speed < rest_speed:
+        why = (f"the peak grain speed, {progress.peak_speed:.3g} m/s, was below rest.speed = {rest_speed:.3g} m/s"
+               f" at the end, but not yet for rest.duration = {rest_duration:.3g} s (raise numerics.end_time)")
+    else:
+        why = (f"peak grain speed {progress.peak_speed:.3g} m/s > rest.speed = {rest_speed:.3g} m/s"
+               " (raise numerics.end_time, or see docs/model.md on creep)")
+    return Failure(Status.CREEPING, f"{where}: {why}")

@@ -27,6 +27,9 @@ class Progress:
     peak_speed: float = 0.0
     front: float = 0.0
     steps: int = 0
+    cpu_time: float = 0.0  # [s] the solver's, since it started
+    alpha_min: float = 0.0  # the grain fraction's bounds after the step
+    alpha_max: float = 1.0
     rest_since: float | None = None
 
     def update(self, line: str) -> bool:
@@ -41,6 +44,10 @@ class Progress:
             self.courant = parsed.values[0]
         elif parsed.kind == "delta_t":
             self.delta_t = parsed.values[0]
+        elif parsed.kind == "phase_bounds":
+            self.alpha_min, self.alpha_max = parsed.values
+        elif parsed.kind == "execution":
+            self.cpu_time = parsed.values[0]
         elif parsed.kind == "rest_since":
             self.rest_since = parsed.values[0]
         elif parsed.kind == GRAINS_AT_REST:

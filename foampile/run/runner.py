@@ -12,19 +12,21 @@ import time
 from pathlib import Path
 from typing import Callable, TextIO
 
-from ..case import ALPHA_FIELD, case_lock, read_case
+from ..case import ALPHA_FIELD, case_lock, read_case, require_times
 from ..errors import FoampileError
 from ..openfoam import files
 from ..openfoam.install import require_openfoam
 from ..openfoam.tools import ToolFailed, log_tail, run_tool
 from ..scene import ResolvedScene
 from . import failures
+from .parallel import arrange, check_ranks, solver_command
 from .progress import Progress, ProgressPrinter, RestWatch, time_to_rest
 from .record import RUN_RECORD, RunRecord, read_run_record, write_run_record
 from .status import Status
 
 # What a restart reads from the latest written time, besides the phase field.
 RESTART_FIELDS = ("U", "p_rgh")
+SOLVER_LOG = "log.interFoam"
 
 
 class RunFailed(FoampileError):
@@ -64,29 +66,28 @@ def set_aside_incomplete_times(case_dir: Path, report: Callable[[str], None]) ->
         report(f"t = {name} s was written only in part (an interrupted run): set aside as {name}.incomplete")
 
 
-def _decompose(case_dir: Path, ranks: int, report: Callable[[str], None]) -> float:
-    """Cut the case into ``ranks`` pieces along x, unless it already is."""
-    processors = sorted(case_dir.glob("processor[0-9]*"))
-    if len(processors) == ranks:
-        return 0.0
-    if processors:
-        raise FoampileError(
-            f"{case_dir} is decomposed for {len(processors)} ranks: run it with --np {len(processors)}"
-        )
-    report(f"decomposePar: cutting the box into {ranks} pieces")
-    started = time.monotonic()
-    files.set_entries(case_dir / "system" / "decomposeParDict",
-                      {"numberOfSubdomains": ranks, "simpleCoeffs.n": f"({ranks} 1 1)"})
-    run_tool(case_dir, ["decomposePar"])
-    return time.monotonic() - started
+def earlier_segments(case_dir: Path) -> list[Path]:
+    """The logs of the solver runs an interrupted or failed run left, oldest first
+    (``log.interFoam.1``, ``.2``, ...): the run continues from them and costs them too."""
+    found = []
+    for path in Path(case_dir).glob(f"{SOLVER_LOG}.*"):
+        if path.suffix[1:].isdigit():
+            found.append((int(path.suffix[1:]), path))
+    return [path for _, path in sorted(found)]
 
 
-def solver_command(ranks: int) -> list[str]:
-    """interFoam, serial or under mpirun (root is allowed through openfoam_env's variables)."""
-    if ranks == 1:
-        return ["interFoam"]
-    oversubscribe = ["--oversubscribe"] if ranks > (os.cpu_count() or 1) else []
-    return ["mpirun", "-np", str(ranks), *oversubscribe, "interFoam", "-parallel"]
+def _keep_earlier_segment(case_dir: Path) -> files.SolverCost:
+    """Keep the log of a solver run that did not end the case's run (it is overwritten otherwise),
+    and return what all earlier segments cost."""
+    earlier = earlier_segments(case_dir)
+    if (case_dir / SOLVER_LOG).is_file():
+        kept = case_dir / f"{SOLVER_LOG}.{len(earlier) + 1}"
+        os.replace(case_dir / SOLVER_LOG, kept)
+        earlier.append(kept)
+    cost = files.NO_COST
+    for log in earlier:
+        cost = cost + files.solver_cost(log)
+    return cost
 
 
 def run_case(
@@ -94,6 +95,7 @@ def run_case(
     *,
     ranks: int = 1,
     retry: bool = False,
+    oversubscribe: bool = False,
     report: Callable[[str], None] = print,
     progress_stream: TextIO = sys.stdout,
     status_file: Path | None = None,
@@ -108,6 +110,7 @@ def run_case(
     """
     case_dir = Path(case_dir)
     resolved = read_case(case_dir)
+    check_ranks(ranks, resolved.mesh.cells, oversubscribe=oversubscribe)
     install = require_openfoam()
     with case_lock(case_dir, "run"):
         return _run(case_dir, resolved, install.version, ranks, retry, report, progress_stream, status_file)
@@ -117,11 +120,7 @@ def _run(
     case_dir: Path, resolved: ResolvedScene, openfoam_version: str, ranks: int, retry: bool,
     report: Callable[[str], None], progress_stream: TextIO, status_file: Path | None,
 ) -> RunRecord:
-    if not files.written_times(case_dir):  # checked first: a --retry must not lose run.json to it
-        raise FoampileError(
-            f"{case_dir} has no 0/ folder (the initial fields) nor any later time to start from:"
-            " set the case up again with `foampile setup --force`"
-        )
+    require_times(case_dir)  # checked first: a --retry must not lose run.json to it
     if (record := read_run_record(case_dir)) is not None:
         if record.ok:
             report(f"{case_dir}: already run (time to rest {record.time_to_rest_s:g} s); nothing to do")
@@ -133,20 +132,17 @@ def _run(
 
     tools: dict[str, float] = {}
     started = time.monotonic()
-    if not (case_dir / "constant" / "polyMesh" / "owner").is_file():
+    if not files.has_mesh(case_dir):
         report("blockMesh: meshing the box")
         tools["blockMesh"] = run_tool(case_dir, ["blockMesh"])
     set_aside_incomplete_times(case_dir, report)
     written = [float(t) for t in files.written_times(case_dir)]
-    if written == [0.0] and not (case_dir / "processor0").is_dir():
+    if written == [0.0] and not files.processor_count(case_dir):
         report("setFields: filling the pile")
         tools["setFields"] = run_tool(case_dir, ["setFields"])
     else:
         report(f"interFoam: continuing from t = {written[-1]:g} s")
-    if ranks > 1:
-        tools["decomposePar"] = _decompose(case_dir, ranks, report)
-    elif (case_dir / "processor0").is_dir():
-        raise FoampileError(f"{case_dir} is decomposed: run it with --np {len(list(case_dir.glob('processor[0-9]*')))}")
+    tools.update(arrange(case_dir, ranks, report))
 
     numerics = resolved.scene.numerics
     progress = Progress(time=written[-1] if written else 0.0)
@@ -159,12 +155,13 @@ def _run(
             if (failure := failures.check_step(progress, resolved.limits, resolved.grain_volume)) is not None:
                 raise _Stop(failure)
 
+    earlier = _keep_earlier_segment(case_dir)
     ranks_text = f" on {ranks} ranks" if ranks > 1 else ""
     report(f"interFoam{ranks_text}: running to rest or t = {numerics.end_time:g} s")
     failure: failures.Failure | None = None
     tail = None
     try:
-        tools["interFoam"] = run_tool(case_dir, solver_command(ranks), on_line, log_name="log.interFoam")
+        tools["interFoam"] = run_tool(case_dir, solver_command(ranks), on_line, log_name=SOLVER_LOG)
     except _Stop as stop:
         failure = stop.failure
     except ToolFailed as crash:
@@ -172,17 +169,19 @@ def _run(
     finally:
         printer(progress, final=True)
     if failure is None and progress.rest_since is None:
-        failure = failures.creeping(numerics.end_time, progress.peak_speed, resolved.rest_speed)
+        failure = failures.creeping(progress, numerics.end_time, resolved.rest_speed, resolved.rest_duration,
+                                    resolved.rest_check_from)
     if failure is not None and tail is None:
-        tail = log_tail(case_dir / "log.interFoam")
+        tail = log_tail(case_dir / SOLVER_LOG)
     record = RunRecord(
         status=Status.AT_REST if failure is None else failure.kind,
         simulated_time_s=progress.time,
-        steps=progress.steps,
-        wall_time_s=time.monotonic() - started,
+        steps=earlier.steps + progress.steps,
+        wall_time_s=earlier.clock_time_s + time.monotonic() - started,
         # From the whole record rather than the log: a continued run's rest detector starts again.
-        time_to_rest_s=time_to_rest(files.read_grains_at_rest(case_dir), resolved.rest_speed, resolved.rest_check_from)
-        if failure is None else None,
+        # (The log's own word, should the record ever lack this segment.)
+        time_to_rest_s=(time_to_rest(files.read_grains_at_rest(case_dir), resolved.rest_speed, resolved.rest_check_from)
+                        or progress.rest_since) if failure is None else None,
         cells=files.cell_count(case_dir),
         tools=tools,
         reason=None if failure is None else failure.reason,
@@ -190,6 +189,8 @@ def _run(
         ranks=ranks,
         openfoam_version=openfoam_version,
         library=next(iter(files.case_libraries(case_dir)), None),
+        cpu_time_s=earlier.cpu_time_s + progress.cpu_time,
+        segments=1 + len(earlier_segments(case_dir)),
     )
     write_run_record(case_dir, record)
     if failure is not None:

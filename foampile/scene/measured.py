@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import math
+import stat
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -37,6 +38,9 @@ class MeasuredProfile:
     kind: str | None = None
 
 
+# A measured deposit is some hundreds of rows; a file a thousand times that is no profile (and a
+# device such as /dev/zero would be read without end).
+MAX_PROFILE_BYTES = 10_000_000
 CITATION_PREFIX = "citation:"
 KIND_PREFIX = "kind:"
 REQUIRED_COLUMNS = ("x_m", "h_m")
@@ -52,7 +56,7 @@ def read_profile_csv(path: Path, pile: Pile | None = None) -> MeasuredProfile:
     path = Path(path)
     try:
         # utf-8-sig: a spreadsheet program's "CSV UTF-8" starts with a byte-order mark.
-        text = path.read_text(encoding="utf-8-sig")
+        text = _read_small_file(path).decode("utf-8-sig")
     except FileNotFoundError:
         raise FoampileError(f"experiment profile {path} does not exist") from None
     except (OSError, UnicodeDecodeError) as error:
@@ -72,8 +76,8 @@ def read_profile_csv(path: Path, pile: Pile | None = None) -> MeasuredProfile:
             elif comment.lower().startswith(KIND_PREFIX):
                 kind = comment[len(KIND_PREFIX):].strip()
                 if kind not in GEOMETRY_KINDS:
-                    raise FoampileError(f"experiment profile {path}, line {number}: kind {kind!r} is not allowed:"
-                                        f" choose one of {', '.join(GEOMETRY_KINDS)}")
+                    raise FoampileError(f"experiment profile {path}, line {number}: kind '{_quoted(kind)}' is not"
+                                        f" allowed: choose one of {', '.join(GEOMETRY_KINDS)}")
             continue
         rows.append((number, next(csv.reader([stripped]))))
     if not rows:
@@ -84,7 +88,7 @@ def read_profile_csv(path: Path, pile: Pile | None = None) -> MeasuredProfile:
     if missing:
         raise FoampileError(
             f"experiment profile {path}, line {header_line}: the header must name the columns"
-            f" {', '.join(REQUIRED_COLUMNS)} (metres); it has {', '.join(header)}"
+            f" {', '.join(REQUIRED_COLUMNS)} (metres); it has {_quoted(', '.join(header))}"
         )
     ix, ih = header.index("x_m"), header.index("h_m")
     x, h = [], []
@@ -110,10 +114,38 @@ def read_profile_csv(path: Path, pile: Pile | None = None) -> MeasuredProfile:
         h.append(hv)
     if len(x) < 2:
         raise FoampileError(f"experiment profile {path}: needs at least two rows of data")
+    if not any(h):
+        raise FoampileError(f"experiment profile {path}: h_m is 0 on every row, which is no deposit")
     profile = MeasuredProfile(np.array(x), np.array(h), citation, path, kind)
     if pile is not None:
         check_units(profile, pile)
     return profile
+
+
+# What of a file's own text an error quotes back: enough to recognise the line, not a whole file
+# that was never a profile (/etc/passwd, /proc/self/environ).
+QUOTED_CHARACTERS = 60
+
+
+def _quoted(text: str) -> str:
+    shown = "".join(c if c.isprintable() else "?" for c in text)
+    return shown if len(shown) <= QUOTED_CHARACTERS else shown[: QUOTED_CHARACTERS - 3] + "..."
+
+
+def _read_small_file(path: Path) -> bytes:
+    """The bytes of a regular file of at most MAX_PROFILE_BYTES; a device, a FIFO, a folder or a
+    larger file is refused before anything is read from it (a FIFO would block the open)."""
+    mode = path.stat().st_mode
+    if not stat.S_ISREG(mode):
+        raise FoampileError(f"experiment profile {path} is not a regular file: give a CSV file of x_m,h_m")
+    with open(path, "rb") as stream:
+        data = stream.read(MAX_PROFILE_BYTES + 1)
+    if len(data) > MAX_PROFILE_BYTES:
+        raise FoampileError(
+            f"experiment profile {path} is larger than {MAX_PROFILE_BYTES // 1_000_000} MB: a measured deposit"
+            " is a CSV of some hundreds of rows of x_m,h_m"
+        )
+    return data
 
 
 # A deposit is no taller than the pile it came from, and no runout is a hundred pile heights:

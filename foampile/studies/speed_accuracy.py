@@ -23,12 +23,12 @@ from pathlib import Path
 from typing import Callable, Sequence
 
 from ..case import read_case
-from ..errors import FoampileError
+from ..errors import ConfigError, FoampileError
 from ..results import read_profiles
 from ..run import Status
 from .accuracy import StudyRow, cheapest_within, pareto_front, profile_l1_distance, worst_error
 from .chart import plot_study
-from .grid import Axis, Base, Point
+from .grid import ASPECT_RATIO, Axis, Base, Point
 from .plan import SweepPlan, prepare_cases
 from .table import RESULTS_FILE, format_result, write_results_csv
 from .worker import CaseResult, read_result, run_one_case
@@ -36,6 +36,19 @@ from .worker import CaseResult, read_result, run_one_case
 STUDY_CSV = "study.csv"
 STUDY_PNG = "study.png"
 STUDY_JSON = "study.json"
+# A study sets these itself (its cell sizes and Courant numbers), and compares one scene: they are
+# no variant of it.
+NOT_VARIANTS = (ASPECT_RATIO, "numerics.cell_size", "numerics.max_courant", "numerics.max_alpha_courant")
+
+
+def check_variants(keys: Sequence[str]) -> None:
+    """Refuse a key a study may not vary (``NOT_VARIANTS``), or one given twice."""
+    for key in keys:
+        if key in NOT_VARIANTS:
+            raise ConfigError(f"--vary {key}: not in a study (its cell sizes and Courant numbers have options"
+                              " of their own, and it compares one scene); use `foampile sweep`")
+    if len(set(keys)) != len(keys):
+        raise ConfigError("--vary: the same key is given twice")
 
 
 @dataclass(frozen=True)
@@ -83,6 +96,13 @@ def run_study(
     The study folder is a sweep folder (sweep.json, sweep.csv, one case per setting), so that
     `foampile report` shows its cases like any sweep's, and a rerun continues where it stopped.
     """
+    for setting in settings:
+        check_variants([key for key, _ in setting.variant])
+    if len({s.name for s in settings}) < 2:
+        raise ConfigError(
+            "a study compares settings with the most expensive one: give at least two cell sizes (--cell-sizes),"
+            f" Courant numbers (--max-courant) or --vary values; got {len({s.name for s in settings})}"
+        )
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     ordered = sorted(settings, key=lambda s: (-s.cell_size, -s.max_courant, s.rank))
@@ -152,6 +172,33 @@ def run_study(
     return result
 
 
+@dataclass(frozen=True)
+class StudyResult:
+    """What a study folder holds: every setting's row (study.csv) and the reference and the choice
+    it made (study.json)."""
+
+    scene: str
+    tolerance: float
+    rows: list[StudyRow]
+    reference: StudyRow
+    choice: StudyRow | None
+
+
+def read_study(out_dir: Path) -> StudyResult | None:
+    """A study folder's result, or None if it holds none (not a study, or not finished)."""
+    out_dir = Path(out_dir)
+    if not (out_dir / STUDY_JSON).is_file():
+        return None
+    study = json.loads((out_dir / STUDY_JSON).read_text())
+    rows = []
+    if (out_dir / STUDY_CSV).is_file():
+        with open(out_dir / STUDY_CSV, newline="") as stream:
+            rows = [StudyRow.from_text(r) for r in csv.DictReader(stream)]
+    choice = study["cheapest_within_tolerance"]
+    return StudyResult(study["scene"], study["tolerance"], rows, StudyRow(**study["reference"]),
+                       StudyRow(**choice) if choice else None)
+
+
 def _row(setting: Setting, result: CaseResult) -> StudyRow:
     s = result.summary if result.status == Status.AT_REST else None
     return StudyRow(
@@ -174,6 +221,9 @@ def settings_grid(
     cell_sizes: Sequence[float], max_courants: Sequence[float], variants: Sequence[Axis] = ()
 ) -> list[Setting]:
     """Every combination of the cell sizes, the Courant numbers and the values of each other varied key."""
+    check_variants([axis.key for axis in variants])
+    # A size or number given twice is one setting (0.01,0.01 is one run, not a comparison).
+    cell_sizes, max_courants = list(dict.fromkeys(cell_sizes)), list(dict.fromkeys(max_courants))
     ranked = [list(enumerate(axis.labels)) for axis in variants]
     settings = []
     for c, k, *picks in itertools.product(cell_sizes, max_courants, *ranked):

@@ -9,7 +9,7 @@ import pytest
 
 from foampile.case import read_case, render_case, write_case
 from foampile.errors import FoampileError
-from foampile.openfoam.files import parse_dictionary_text
+from support.foam import parse_dictionary_text
 from foampile.scene import load_scene, mesh_for, resolve
 
 LIBRARY = Path("/cache/lib/libfoampile.so")
@@ -42,6 +42,21 @@ def test_a_case_has_every_file_and_the_scene_values() -> None:
     assert "{{" not in "".join(files.values())
 
 
+@pytest.mark.parametrize("preset", ["case-i", "lube2004-sand"])
+def test_case_json_records_the_numbers_the_solver_gets(preset: str) -> None:
+    resolved = resolve(load_scene(preset=preset))
+    files = render_case(resolved, LIBRARY)
+    recorded = json.loads(files["case.json"])
+    control = parse_dictionary_text(files["system/controlDict"])
+    rest = control["functions"]["grainsAtRest"]
+    assert float(control["deltaT"]) == recorded["initial_time_step"]
+    assert float(control["maxDeltaT"]) == recorded["max_time_step"]
+    assert float(rest["restSpeed"]) == recorded["rest_speed"] and float(rest["checkFrom"]) == recorded["rest_check_from"]
+    # Every number is written exactly (one filter); the steps are set to a few digits, as a person
+    # would write them, where they are chosen (resolve), not where they are printed.
+    assert len(repr(recorded["max_time_step"])) <= 9 and len(repr(recorded["initial_time_step"])) <= 9
+
+
 def test_walls_follow_the_scene() -> None:
     scene = load_scene(preset="case-i", overrides=["walls.back=no_slip", "walls.top=slip"])
     files = render_case(resolve(scene), LIBRARY)
@@ -58,7 +73,8 @@ def test_walls_follow_the_scene() -> None:
 
 def test_write_case_refuses_to_overwrite(tmp_path: Path) -> None:
     scene = load_scene(preset="case-ii")
-    case = write_case(scene, tmp_path / "c", LIBRARY)
+    case = tmp_path / "c"
+    write_case(scene, case, LIBRARY)
     assert (case / "Allrun").stat().st_mode & 0o100
     assert read_case(case).scene == scene
     (case / "precious").write_text("result")
@@ -73,7 +89,8 @@ def test_write_case_refuses_to_overwrite(tmp_path: Path) -> None:
 
 def test_saved_scene_toml_reads_back(tmp_path: Path) -> None:
     scene = load_scene(preset="case-i", overrides=["grains.friction_angle=30"])
-    case = write_case(scene, tmp_path / "c", LIBRARY)
+    case = tmp_path / "c"
+    write_case(scene, case, LIBRARY)
     assert load_scene(case / "scene.toml") == scene
     assert json.loads((case / "case.json").read_text())["scene"]["grains"]["friction_angle"] == 30
 
@@ -84,7 +101,8 @@ def test_not_a_case(tmp_path: Path) -> None:
 
 
 def test_a_hand_edited_case_json_with_wrong_types_is_one_line(tmp_path: Path) -> None:
-    case = write_case(load_scene(preset="case-i"), tmp_path / "c", LIBRARY)
+    case = tmp_path / "c"
+    write_case(load_scene(preset="case-i"), case, LIBRARY)
     data = json.loads((case / "case.json").read_text())
     for where, key, value in (("mesh", "nx", "a"), (None, "bulk_alpha", None), ("limits", "max_speed", True)):
         broken = json.loads(json.dumps(data))

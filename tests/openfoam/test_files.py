@@ -8,6 +8,7 @@ supersede the first segment's.
 
 from __future__ import annotations
 
+import os
 import shutil
 from pathlib import Path
 
@@ -16,6 +17,7 @@ import pytest
 
 from foampile.errors import FoampileError
 from foampile.openfoam import files
+from support.foam import foam_file, patch_values
 
 FIXTURES = Path(__file__).resolve().parent / "fixtures"
 RESTARTED = FIXTURES / "restarted"
@@ -45,6 +47,26 @@ def test_a_record_cut_short_by_a_kill_is_dropped(tmp_path: Path) -> None:
     table = case / "postProcessing/grainsAtRest/0.04/grainsAtRest.dat"
     table.write_text(table.read_text() + "0.064\t5.1e-01\t1.99")  # a last line written in part
     assert files.read_grains_at_rest(case)["time_s"][-1] == pytest.approx(0.06)
+
+
+def test_a_rerun_from_the_same_time_supersedes_the_killed_runs_table(tmp_path: Path) -> None:
+    # A run killed before its first write, then run again from 0: OpenFOAM keeps the killed run's
+    # grainsAtRest.dat and writes the rerun's beside it as grainsAtRest_0.dat.
+    case = tmp_path / "c"
+    shutil.copytree(RESTARTED, case)
+    folder = case / "postProcessing/grainsAtRest/0"
+    shutil.rmtree(case / "postProcessing/grainsAtRest/0.04")
+    full = folder / "grainsAtRest.dat"
+    killed = [line for line in full.read_text().splitlines(keepends=True) if not line[:1].isdigit()]
+    killed += [line for line in full.read_text().splitlines(keepends=True) if line[:1].isdigit()][:3]
+    os.replace(full, folder / "grainsAtRest_0.dat")
+    full = folder / "grainsAtRest_0.dat"
+    (folder / "grainsAtRest.dat").write_text("".join(killed))
+    os.utime(folder / "grainsAtRest.dat", ns=(full.stat().st_mtime_ns - 10**9,) * 2)  # written first
+    history = files.read_grains_at_rest(case)
+    expected = np.loadtxt(full, comments="#")
+    np.testing.assert_array_equal(history["time_s"], expected[:, 0])
+    assert [p.name for _, p in files.grains_at_rest_segments(case)] == ["grainsAtRest.dat", "grainsAtRest_0.dat"]
 
 
 def test_no_record_is_an_empty_history(tmp_path: Path) -> None:
@@ -87,10 +109,10 @@ def test_headers_classes_and_the_cell_count() -> None:
 def test_fields_and_patch_values() -> None:
     u = files.read_vector(RESTARTED, "0.04", "U")
     assert u.shape == (540, 3) and np.abs(u).max() > 0.1
-    floor = files.patch_values(RESTARTED, "0.04", "U", "floor")  # navierSlip writes its value
+    floor = patch_values(RESTARTED, "0.04", "U", "floor")  # navierSlip writes its value
     assert floor.shape == (45, 3) and np.abs(floor[:, 1]).max() == 0.0
     with pytest.raises(FoampileError, match="has no patch sideways"):
-        files.patch_values(RESTARTED, "0.04", "U", "sideways")
+        patch_values(RESTARTED, "0.04", "U", "sideways")
     alpha = files.read_scalar(RESTARTED, "0.04", "alpha.grains")
     assert alpha.sum() * 0.01 * 0.01 == pytest.approx(0.02, rel=1e-3)  # the pile's L x H
 
@@ -98,7 +120,7 @@ def test_fields_and_patch_values() -> None:
 def test_the_inline_form_of_small_patches_is_read(tmp_path: Path) -> None:
     # OpenFOAM writes patches of a few faces on one line; fluidfoam returns nothing for them.
     (tmp_path / "0").mkdir()
-    (tmp_path / "0" / "U").write_text(files.foam_file("volVectorField", "U", """
+    (tmp_path / "0" / "U").write_text(foam_file("volVectorField", "U", """
 dimensions [0 1 -1 0 0 0 0];
 internalField uniform (0 0 0);
 boundaryField
@@ -107,13 +129,13 @@ boundaryField
     top { type fixedValue; value uniform (2 0 0); }
 }
 """))
-    np.testing.assert_array_equal(files.patch_values(tmp_path, "0", "U", "lid"), [[1, 0, 0], [1.5, 0, 0]])
-    np.testing.assert_array_equal(files.patch_values(tmp_path, "0", "U", "top"), [[2, 0, 0]])
+    np.testing.assert_array_equal(patch_values(tmp_path, "0", "U", "lid"), [[1, 0, 0], [1.5, 0, 0]])
+    np.testing.assert_array_equal(patch_values(tmp_path, "0", "U", "top"), [[2, 0, 0]])
 
 
 def test_entries_are_set_and_read_back(tmp_path: Path) -> None:
     path = tmp_path / "decomposeParDict"
-    path.write_text(files.foam_file("dictionary", "decomposeParDict", """
+    path.write_text(foam_file("dictionary", "decomposeParDict", """
 numberOfSubdomains 2;
 method simple;
 simpleCoeffs { n (2 1 1); delta 0.001; }

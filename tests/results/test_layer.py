@@ -12,6 +12,7 @@ import pytest
 from foampile.case import read_case, write_case
 from foampile.openfoam.files import read_scalar, read_vector
 from foampile.run import run_case
+from foampile.results import post_process
 from foampile.scene import load_scene
 
 pytestmark = pytest.mark.openfoam
@@ -22,9 +23,14 @@ def test_layer_stays_put_with_hydrostatic_pressure(tmp_path: Path, library: Path
         preset="case-i",
         overrides=["domain.length=0.2", "numerics.end_time=0.3", "rest.check_from=0.05", "rest.duration=0.05"],
     )
-    case = write_case(scene, tmp_path / "layer", library)
+    case = tmp_path / "layer"
+    write_case(scene, case, library)
     record = run_case(case, report=lambda m: None)
     assert record.status == "at_rest"
+    said: list[str] = []
+    summary = post_process(case, report=said.append)
+    # A deposit against the far wall is said on the line that reports its runout.
+    assert summary.far_wall_reached and "reaches the far wall" in said[-1]
 
     mesh = read_case(case).mesh
     t = f"{record.simulated_time_s:g}"

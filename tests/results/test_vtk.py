@@ -14,7 +14,7 @@ from foampile.results.vtk import free_surface, mesh_points_and_quads
 from foampile.run import RunFailed, run_case
 from foampile.scene import BULK_ALPHA, Mesh, load_scene
 
-TINY = ["numerics.cell_size=0.01", "numerics.end_time=0.1", "rest.check_from=1"]  # a 0.1 s run, about 1 s
+TINY = ["numerics.cell_size=0.01", "numerics.end_time=0.1"]  # a 0.1 s run, about 1 s, ended before the rest check
 
 
 def test_the_quads_are_numbered_like_blockmesh_cells() -> None:
@@ -44,7 +44,8 @@ def test_post_writes_every_time_with_its_fields_and_surface(tmp_path: Path, libr
     from fluidfoam import readscalar, readvector
 
     scene = load_scene(preset="case-i", overrides=TINY)
-    case = write_case(scene, tmp_path / "c", library)
+    case = tmp_path / "c"
+    write_case(scene, case, library)
     with pytest.raises(RunFailed, match="creeping"):  # a 0.1 s run ends before rest, as meant
         run_case(case, report=lambda m: None)
     post_process(case, report=lambda m: None)

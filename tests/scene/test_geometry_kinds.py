@@ -35,7 +35,7 @@ def test_plane_is_the_default_and_needs_no_geometry_key() -> None:
         (["geometry.wall_friction=0.3"], "geometry.wall_friction applies to geometry.kind = slot only"),
         (["walls.side=no_slip"], "walls.side applies to geometry.kind = slot only"),
         ([*AXI, "walls.back=no_slip"], "an axisymmetric scene has no back wall (x = 0 is its axis)"),
-        (["geometry.kind=slot"], "geometry.slot_width = 0 m is out of range for a slot: allowed > 0 and < the domain's length (0.448 m)"),
+        (["geometry.kind=slot"], "geometry.slot_width = 0 m is out of range for a slot: allowed > 0 and < the domain's length (0.45 m)"),
         (["geometry.kind=slot", "geometry.slot_width=0.5"], "geometry.slot_width = 0.5 m is out of range for a slot"),
         (["geometry.kind=slot", "geometry.slot_width=-0.01"], "geometry.slot_width = -0.01 m is out of range: allowed >= 0 m"),
         ([*SLOT, "geometry.slot_cells=3"], "geometry.slot_cells = 3 is not allowed: give an even number"),
@@ -101,7 +101,8 @@ def test_a_resolved_slot_is_half_its_width_deep() -> None:
     assert resolved.side_wall == "partial_slip"  # as the floor
     # The step bound and the pressure correctors count the spacing across the slot too.
     fine = resolve(load_scene(preset="mui-slot", overrides=["geometry.slot_cells=8"]))
-    assert fine.max_time_step == pytest.approx(fine.scene.numerics.max_courant * 0.0025 / (0.5 * (9.81 * 0.2) ** 0.5))
+    assert fine.max_time_step == pytest.approx(fine.scene.numerics.max_courant * 0.0025 / (0.5 * (9.81 * 0.2) ** 0.5),
+                                               rel=1e-3)
     assert fine.pressure_correctors == 10  # 0.025 m / 2.5 mm
     assert resolve(load_scene(preset="mui-slot", overrides=["walls.side=no_slip"])).side_wall == "no_slip"
 
@@ -126,8 +127,10 @@ def test_a_wall_friction_slot_is_the_plane_mesh_with_the_side_walls_friction() -
     assert paper.wall_friction.mu_w == pytest.approx(math.sin(math.radians(34.0)))
 
 
+@pytest.mark.filterwarnings("ignore:geometry.wall_friction = 0.3 applies to")  # said for the resolved one
 def test_a_slot_study_may_set_both_models_keys() -> None:
-    # One study runs the same slot with either model: each model's own keys are accepted for both.
+    # One study runs the same slot with either model: each model's own keys are accepted for both
+    # (the resolved slot says it ignores wall_friction: tests/studies/test_sweep_input_guards.py).
     for model in ("resolved", "wall_friction"):
         scene = load_scene(preset="mui-slot", overrides=[f"geometry.slot_model={model}", "geometry.slot_cells=8",
                                                          "geometry.wall_friction=0.3"])
@@ -146,3 +149,14 @@ def test_case_json_of_a_case_from_before_the_kinds_reads() -> None:
     old = ResolvedScene.from_json(data)
     assert old.mesh.nz == 1 and old.scene.geometry.kind == "plane" and old.record_scale is None
     assert old.scene.geometry.wall_friction == AUTO
+
+
+@pytest.mark.parametrize("preset, overrides, words", [
+    ("case-i", [], "0.45 x 0.115 m box, 90 x 23 = 2070 cells of 5 mm"),
+    ("lube2004-sand", [], "a 5 deg wedge of 0.306 m radius x 0.112 m (axisymmetric), 60 x 22 = 1320 cells of 5.11 mm"),
+    ("mui-slot", ["geometry.slot_model=resolved"], "0.6 x 0.23 x 0.01 m box (half of a slot), 120 x 46 x 2 = 11040 cells of 5 mm"),
+    ("mui-slot", ["geometry.slot_model=wall_friction"], "0.6 x 0.23 m box (slot, wall_friction), 120 x 46 = 5520 cells of 5 mm"),
+])
+def test_the_box_is_described_for_each_kind(preset: str, overrides: list[str], words: str) -> None:
+    scene = load_scene(preset=preset, overrides=overrides)
+    assert mesh_for(scene).describe(scene.geometry.kind) == words

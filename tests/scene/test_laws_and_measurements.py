@@ -21,6 +21,7 @@ from foampile.scene import (
     read_profile_csv,
     resolve,
     scene_from_dict,
+    scene_to_dict,
     scene_to_toml,
 )
 
@@ -107,7 +108,8 @@ def test_the_measurement_uses_the_simulations_definitions_of_runout_and_height(t
     csv_path = write(tmp_path / "deposit.csv", PROFILE)
     scene = load_scene(preset="case-i", overrides=[f"experiment.profile={csv_path}"])
     threshold = resolve(scene).runout_threshold  # 1 mm for Case I
-    m = measurement_for(write_case(scene, tmp_path / "c", LIBRARY), threshold)
+    write_case(scene, tmp_path / "c", LIBRARY)
+    m = measurement_for(tmp_path / "c", threshold)
     assert m is not None and m.runout_from == "profile" and m.final_height_from == "profile"
     assert threshold == pytest.approx(0.001)
     # h falls from 0.01 at x = 0.30 to 0.0005 at 0.35: 1 mm is crossed at 0.30 + 0.05 * 9/9.5.
@@ -123,14 +125,16 @@ def test_given_values_and_citation_override_the_profiles(tmp_path: Path) -> None
     scene = load_scene(preset="case-i", overrides=[
         f"experiment.profile={csv_path}", "experiment.runout=0.33", 'experiment.citation="Lab book 7, p. 3"',
     ])
-    m = measurement_for(write_case(scene, tmp_path / "c", LIBRARY), resolve(scene).runout_threshold)
+    write_case(scene, tmp_path / "c", LIBRARY)
+    m = measurement_for(tmp_path / "c", resolve(scene).runout_threshold)
     assert m is not None
     assert (m.runout_m, m.runout_from, m.final_height_from) == (0.33, "given", "profile")
     assert m.citation == "Lab book 7, p. 3"
 
 
 def test_a_scene_without_experiment_has_no_measurement(tmp_path: Path) -> None:
-    assert measurement_for(write_case(load_scene(preset="case-ii"), tmp_path / "c", LIBRARY), 0.0025) is None
+    write_case(load_scene(preset="case-ii"), tmp_path / "c", LIBRARY)
+    assert measurement_for(tmp_path / "c", 0.0025) is None
 
 
 def test_a_measurement_without_citation_is_a_scene_error(tmp_path: Path) -> None:
@@ -155,6 +159,19 @@ def test_the_experiment_survives_the_case_round_trip(tmp_path: Path) -> None:
 
     files = render_case(resolve(scene), Path("/nonexistent/lib.so"))
     assert scene_from_dict(json.loads(files["case.json"])["scene"]) == scene
+
+
+def test_a_cases_scene_toml_reproduces_it_after_the_csv_has_moved(tmp_path: Path) -> None:
+    csv_path = write(tmp_path / "lab" / "deposit.csv", PROFILE)
+    scene = load_scene(preset="case-i", overrides=[f"experiment.profile={csv_path}"])
+    write_case(scene, tmp_path / "c", LIBRARY)
+    csv_path.rename(tmp_path / "moved.csv")
+    again = load_scene(tmp_path / "c" / "scene.toml")  # reads the copy the case keeps
+    assert again.experiment.profile == str((tmp_path / "c" / "experiment.csv").resolve())
+    write_case(again, tmp_path / "d", LIBRARY)
+    assert (tmp_path / "d" / "experiment.csv").read_bytes() == (tmp_path / "c" / "experiment.csv").read_bytes()
+    rest = {k: v for k, v in scene_to_dict(again).items() if k != "experiment"}
+    assert rest == {k: v for k, v in scene_to_dict(scene).items() if k != "experiment"}
 
 
 def test_the_glass_bead_laws_are_the_notes_values() -> None:

@@ -10,6 +10,10 @@ unit than metres.
 from __future__ import annotations
 
 import dataclasses
+import os
+import resource
+import subprocess
+import sys
 import tomllib
 import warnings
 from pathlib import Path
@@ -181,3 +185,75 @@ def test_a_plausible_profile_gives_no_warning(tmp_path: Path) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error", FoampileWarning)
         load_scene(preset="case-i", overrides=[f"experiment.profile={path}"])
+
+
+# ---------------------------------------------------------------------------------------------
+# A profile that is not a file of some size (issue 19, item 1)
+
+
+def _setup_with_profile(profile: Path, case: Path) -> subprocess.CompletedProcess[str]:
+    """`foampile setup` with the profile attached, in a process that may use at most 1 GB and 60 s:
+    reading /dev/zero without limit ends there (MemoryError or timeout), not in the machine's OOM killer."""
+    def limit() -> None:
+        resource.setrlimit(resource.RLIMIT_AS, (1 << 30, 1 << 30))
+
+    return subprocess.run(
+        [sys.executable, "-m", "foampile", "setup", "--preset", "case-i", "--set", f"experiment.profile={profile}",
+         "--set", "experiment.citation=x", str(case)],
+        capture_output=True, text=True, timeout=60, preexec_fn=limit,
+    )
+
+
+@pytest.mark.parametrize("what", ["/dev/zero", "/dev/urandom", "fifo", "folder", "huge"])
+def test_a_profile_that_is_no_regular_file_of_some_size_is_one_line(tmp_path: Path, what: str) -> None:
+    if what == "fifo":
+        profile = tmp_path / "deposit.csv"
+        os.mkfifo(profile)  # opening it would block until someone writes
+    elif what == "folder":
+        profile = tmp_path / "deposits"
+        profile.mkdir()
+    elif what == "huge":
+        profile = tmp_path / "deposit.csv"
+        with open(profile, "wb") as stream:
+            stream.truncate(20_000_000)  # sparse: no disk used
+    else:
+        profile = Path(what)
+    result = _setup_with_profile(profile, tmp_path / "c")
+    assert result.returncode == 2, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"foampile: error: experiment.profile: experiment profile {profile}")
+    assert ("larger than 10 MB" if what == "huge" else "is not a regular file") in lines[0]
+    assert not (tmp_path / "c").exists()
+
+
+# ---------------------------------------------------------------------------------------------
+# Scenes whose run would end "at rest" without meaning it (issue 19, items 7 and 10)
+
+
+@pytest.mark.parametrize("override, start", [
+    ("rest.check_from=100", "rest.check_from = 100 s must be before numerics.end_time = 1.5 s"),
+    ("numerics.end_time=1e-5", "numerics.end_time = 1e-05 s is shorter than the first time step (0.000252 s)"),
+    ("numerics.gravity_ramp=100", "numerics.gravity_ramp = 100 s must end before the rest is checked"),
+    ("rest.speed=100", "rest.speed = 100 m/s is out of range for this pile: allowed < 0.248 m/s"),
+    ("post.runout_threshold=1", "post.runout_threshold = 1 m is out of range for this pile: allowed < 0.05 m"),
+    ("grains.density=0.5", "grains.density = 0.5 kg/m^3 must exceed air.density = 1 kg/m^3"),
+    ("air.density=5000", "grains.density = 2600 kg/m^3 must exceed air.density = 5000 kg/m^3"),
+])
+def test_a_scene_that_could_not_mean_at_rest_is_one_line(override: str, start: str) -> None:
+    with pytest.raises(ConfigError) as error:
+        load_scene(preset="case-i", overrides=[override])
+    assert one_line(error).startswith(start)
+
+
+def test_the_defaults_and_the_papers_ramp_pass() -> None:
+    load_scene(preset="case-i", overrides=["numerics.gravity_ramp=0.01", "rest.check_from=0.5", "rest.speed=0.1"])
+
+
+def test_a_rejected_profile_is_quoted_back_only_in_part(tmp_path: Path) -> None:
+    path = tmp_path / "environ"
+    path.write_bytes(b"SECRET_TOKEN=abc123\x00HOME=/root\x00" + b"PATH=/usr/bin:" * 40)
+    with pytest.raises(FoampileError) as error:
+        read_profile_csv(path)
+    message = one_line(error)
+    quoted = message.split("; it has ", 1)[1]
+    assert len(quoted) <= 60 and quoted.endswith("...") and "\x00" not in message

@@ -118,7 +118,9 @@ def test_a_noisy_profile_gives_phi_within_half_a_degree_in_ten_runs(tmp_path: Pa
         (case,) = evaluation["cases"]
         assert case["case"] in names and (out / case["case"] / "post" / "summary.json").is_file()
         assert (out / case["case"] / "experiment.csv").is_file()  # the report compares each run with it
-        assert 0 < case["wall_time_s"] <= case["elapsed_s"]
+        assert case["wall_time_s"] > 0 and case["cpu_time_s"] > 0
+        # Set-up to post-processing, of the runs this command made (the others were found done).
+        assert (case["elapsed_s"] is None) == (not case["run_now"]) and (case["elapsed_s"] or 1) > 0
     assert record["stopped"] in ("tolerance", "max_runs") and record["finished"]
     assert record["runs_elapsed_s"] >= record["solver_wall_time_s"] > 0 and record["wall_time_s"] > 0
     with open(out / "fit.csv", newline="") as stream:

@@ -104,7 +104,8 @@ PHI_VARY = ("--vary", "grains.friction_angle=28:42")
     ([*PHI_VARY, "--target", "runout_m=0.3", "--max-runs", "3"], "--max-runs 3: the coarse sweep alone takes 4 runs"),
     ([*PHI_VARY, "--target", "runout_m=0.3", "--tolerance", "grains.density=3"], "--tolerance grains.density: not a key"),
     ([*PHI_VARY, "--target", "runout_m=0.3", "--tolerance", "grains.friction_angle=20"], "below the bounds' span"),
-    ([*PHI_VARY, "--target", "runout_m=0.3", "--set", "grains.friction_angle=30"], "the key is being fitted"),
+    ([*PHI_VARY, "--target", "runout_m=0.3", "--set", "grains.friction_angle=30"],
+     "--set grains.friction_angle is also varied (--vary grains.friction_angle)"),
     ([*PHI_VARY, "--vary", "walls.slip_length=0.001:0.004", "--target", "runout_m=0.3", "--coarse", "3"],
      "--coarse 3: for one key only"),
     ([*PHI_VARY, "--vary", "walls.slip_length=0.001:0.004", "--vary", "rheology.alpha=1:2", "--target", "runout_m=0.3"],
@@ -132,7 +133,7 @@ def test_a_profile_without_citation_or_deposit_is_refused(capsys: pytest.Capture
     bare.write_text("x_m,h_m\n0,0.05\n0.2,0\n")
     assert "needs a citation" in refused(capsys, tmp_path, "--preset", "case-i", *PHI_VARY, "--experiment", str(bare))
     flat = write_profile(tmp_path / "flat.csv", h=(0, 0, 0, 0))
-    assert "h is 0 everywhere" in refused(capsys, tmp_path, "--preset", "case-i", *PHI_VARY, "--experiment", str(flat))
+    assert "h_m is 0 on every row" in refused(capsys, tmp_path, "--preset", "case-i", *PHI_VARY, "--experiment", str(flat))
 
 
 def test_a_fit_file_says_what_to_fit_and_the_command_line_does_not_repeat_it(tmp_path: Path,

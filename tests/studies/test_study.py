@@ -64,6 +64,17 @@ def test_a_study_refuses_to_vary_what_has_options_of_its_own(tmp_path: Path) -> 
     assert not (tmp_path / "s").exists()
 
 
+@pytest.mark.parametrize("key", ["numerics.max_alpha_courant", "pile.aspect_ratio"])
+def test_run_study_from_python_refuses_what_the_command_refuses(tmp_path: Path, key: str) -> None:
+    from foampile.errors import ConfigError
+    from foampile.studies import Base, Setting, run_study
+
+    hand_made = [Setting(0.01, 0.25, ((key, "1"),), (0,)), Setting(0.01, 0.25, ((key, "2"),), (1,))]
+    with pytest.raises(ConfigError, match=f"--vary {key}: not in a study"):
+        run_study(Base(None, "case-i", ()), hand_made, tmp_path / "s", tolerance=0.03, report=lambda m: None)
+    assert not (tmp_path / "s").exists()
+
+
 def test_a_study_keeps_the_scenes_courant_number_unless_told(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     # Its cases are then the scene's own runs (the presets' 0.25); it used to put 0.5 in every case.
     import foampile.studies
@@ -107,3 +118,44 @@ def test_study_command_charts_and_names_the_cheapest(tmp_path: Path, library: Pa
     # ... with what each setting cost and how far it is from the reference, one row each.
     table = html.split('<table class="study">')[1].split("</table>")[0]
     assert table.count("<tr>") == 1 + 4 and "(reference)" in table and "cost vs reference" in table
+
+
+def test_a_study_is_read_back_as_it_was_written(tmp_path: Path) -> None:
+    from dataclasses import asdict
+
+    from foampile.studies import read_study
+    from foampile.studies.speed_accuracy import STUDY_JSON, _write_csv
+
+    rows = [StudyRow(0.01, 0.25, "at_rest", cells=540, steps=180, wall_time_s=1.5, runout_m=0.3, final_height_m=0.09,
+                     runout_error=0.02, final_height_error=-0.01, profile_l1_error=0.03, pareto=True),
+            StudyRow(0.005, 0.25, "at_rest", cells=2070, steps=309, wall_time_s=4.0, runout_m=0.31, final_height_m=0.095,
+                     runout_error=0.0, final_height_error=0.0, profile_l1_error=0.0, variant="slot_model=resolved"),
+            StudyRow(0.004, 2.0, "diverged")]
+    _write_csv(tmp_path / "study.csv", rows)
+    (tmp_path / STUDY_JSON).write_text(json.dumps({"scene": "case-i", "tolerance": 0.03, "reference": asdict(rows[1]),
+                                                   "cheapest_within_tolerance": asdict(rows[0])}))
+    study = read_study(tmp_path)
+    assert study is not None and study.rows == rows and study.reference == rows[1] and study.choice == rows[0]
+    assert study.reference.label == "5 mm, Co 0.25, slot_model=resolved"
+    assert read_study(tmp_path / "elsewhere") is None
+
+
+@pytest.mark.parametrize("cell_sizes", [[0.01], [0.01, 0.01]])
+def test_a_study_of_one_setting_is_refused_before_it_runs(tmp_path: Path, cell_sizes: list[float]) -> None:
+    from foampile.errors import ConfigError
+    from foampile.studies import Base, run_study, settings_grid
+
+    settings = settings_grid(cell_sizes, [0.25])
+    assert len(settings) == 1
+    with pytest.raises(ConfigError, match="give at least two cell sizes"):
+        run_study(Base(None, "case-i", ()), settings, tmp_path / "s", tolerance=0.03, report=lambda m: None)
+    assert not (tmp_path / "s").exists()
+
+
+def test_the_chart_of_a_study_whose_other_runs_all_failed_is_drawn(tmp_path: Path) -> None:
+    from foampile.studies.chart import plot_study
+
+    reference = StudyRow(0.005, 0.25, "at_rest", wall_time_s=4.0, runout_error=0.0, final_height_error=0.0,
+                         profile_l1_error=0.0)
+    plot_study(tmp_path / "study.png", [StudyRow(0.01, 0.25, "diverged"), reference], reference, None, 0.03, "case-i")
+    assert (tmp_path / "study.png").stat().st_size > 5_000

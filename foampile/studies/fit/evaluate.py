@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
-from ...case import attach, is_case, read_case
+from ...case import attach, read_case
 from ...errors import FoampileError
 from ...results import Summary, read_final_profile
 from ...results.experiment import measure as measured_from
@@ -22,7 +22,7 @@ from ...run import Status
 from ..grid import Axis, Base, Point, build_grid
 from ..plan import SweepPlan, prepare_cases
 from ..table import RESULTS_FILE, format_result, write_results_csv
-from ..worker import CASE_STATUS_FILE, CaseResult, read_case_status, read_result
+from ..worker import CASE_STATUS_FILE, CaseResult, already_done, read_result
 from .execute import Execution
 from .misfit import Comparison, combine, compare, misfit
 from .search import Labels
@@ -46,8 +46,9 @@ class CaseOutcome:
     errors: dict[str, float]
     runout_m: float
     final_height_m: float
-    wall_time_s: float | None  # the solver's (run.json)
-    elapsed_s: float | None  # setup to post, as the worker timed it
+    wall_time_s: float | None  # the solver's (run.json: the sum over the run's segments)
+    cpu_time_s: float | None  # the solver's CPU time, likewise
+    elapsed_s: float | None  # set-up to post-processing, as this command's worker timed it (None: found done)
     run_now: bool  # run by this command (False: found finished in the folder)
 
 
@@ -93,18 +94,6 @@ class Evaluator:
         return Point(f"{observation.name},{point.name}", {EXPERIMENT_AXIS: observation.name, **point.values},
                      point.overrides)
 
-    def _finished(self, observation: Observation, point: Point) -> CaseResult | None:
-        """The case's earlier outcome, if it ran to an end with the same scene (and is not to be retried)."""
-        case_dir = self.out_dir / point.name
-        if not (case_dir / CASE_STATUS_FILE).is_file() or not is_case(case_dir):
-            return None
-        if read_case(case_dir).scene != observation.base.load(point.overrides):
-            return None  # prepare_cases refuses it, or re-renders it with --force
-        status, _ = read_case_status(case_dir / CASE_STATUS_FILE)
-        if status in (Status.INTERRUPTED, Status.ERROR) or (status != Status.AT_REST and self.execution.retry):
-            return None
-        return read_result(point, case_dir)
-
     def _plan(self) -> None:
         """sweep.json and sweep.csv with every case so far, in the order they were asked for."""
         spec = self.spec
@@ -125,23 +114,20 @@ class Evaluator:
         pairs = [(o, self.point(o, labels)) for labels in batch for o in self.spec.observations]
         known = {p.name for _, p in self.points}
         self.points += [(o, p) for o, p in pairs if p.name not in known]
-        todo: dict[str, list[Point]] = {}
-        for observation, point in pairs:
-            found = self._finished(observation, point)
-            if found is None:
-                todo.setdefault(observation.name, []).append(point)
-            else:
-                self.results[point.name] = found
         ready = []
         for observation in self.spec.observations:
-            points = todo.get(observation.name, [])
-            if not points:
-                continue
+            points = [p for o, p in pairs if o is observation]
+            # A case there with the same scene is kept (another is refused, or re-rendered with
+            # --force); one whose run ended is read, as a sweep reads it, and not run again.
             prepared, invalid = prepare_cases(observation.base, points, self.out_dir, force=self.execution.force,
                                               report=self.report)
             if invalid:
                 raise FitRunFailed(f"{invalid[0].name}: the scene refused the value: {invalid[0].reason}")
-            ready += prepared
+            for point, case_dir in prepared:
+                if already_done(case_dir, self.execution.retry):
+                    self.results[point.name] = read_result(point, case_dir)
+                else:
+                    ready.append((point, case_dir))
         self._plan()
         for observation, point in pairs:
             if observation.attach_profile and observation.profile is not None:
@@ -183,7 +169,8 @@ class Evaluator:
         comparison = comparison_of(observation, case_dir, summary)
         value = misfit(comparison, observation.measure, tuple(observation.targets))
         return CaseOutcome(observation.name, point.name, value, comparison.profile_l1, comparison.errors,
-                           summary.runout_m, summary.final_height_m, summary.wall_time_s, _elapsed(case_dir), run_now)
+                           summary.runout_m, summary.final_height_m, summary.wall_time_s, summary.cpu_time_s,
+                           _elapsed(case_dir) if run_now else None, run_now)
 
 
 def comparison_of(observation: Observation, case_dir: Path, summary: Summary) -> Comparison:

@@ -46,12 +46,13 @@ class FitRecord:
     stopped: str  # tolerance, max_runs (or running, until the search ends)
     at_bound: list[str]
     wall_time_s: float  # this command's, from its start
-    runs_elapsed_s: float  # every case's setup-to-post time, summed (whenever it ran)
-    solver_wall_time_s: float
+    runs_elapsed_s: float  # the set-up-to-post time of the cases this command ran, summed
+    solver_wall_time_s: float  # every case's (run.json), summed
     finished: bool
     evaluations: list[dict[str, Any]] = field(default_factory=list)
     predictions: list[dict[str, Any]] = field(default_factory=list)
     format: int = FORMAT
+    solver_cpu_time_s: float | None = None  # every case's solver CPU time, summed (less load-dependent)
 
     def write(self, out_dir: Path) -> None:
         write_json(Path(out_dir) / FIT_JSON, asdict(self))

@@ -20,7 +20,7 @@ from ...errors import FoampileError
 from ...run import Status
 from ..grid import Point
 from ..plan import SweepPlan, is_sweep, prepare_cases
-from ..worker import CASE_STATUS_FILE, read_case_status, read_result
+from ..worker import already_done, read_result
 from .chart import plot_best_deposit, plot_fit
 from .evaluate import Evaluation, Evaluator
 from .execute import Execution
@@ -88,6 +88,7 @@ class _Recorder:
             wall_time_s=time.monotonic() - self.started,
             runs_elapsed_s=sum(c.elapsed_s or 0.0 for c in cases),
             solver_wall_time_s=sum(c.wall_time_s or 0.0 for c in cases),
+            solver_cpu_time_s=sum(c.cpu_time_s or 0.0 for c in cases),
             finished=result is not None, evaluations=evaluations_json(evaluations), predictions=list(predictions),
         )
 
@@ -110,12 +111,10 @@ def _predict(spec: FitSpec, best: Evaluation, out_dir: Path, execution: Executio
     ready = []
     for prediction, point in zip(spec.predictions, points):
         case_dir = folder / point.name
-        same = is_case(case_dir) and read_case(case_dir).scene == prediction.base.load(overrides)
-        if not (same and (case_dir / CASE_STATUS_FILE).is_file()
-                and read_case_status(case_dir / CASE_STATUS_FILE)[0] not in (Status.INTERRUPTED, Status.ERROR)):
-            # A prediction of other values (the fit went on since) is the fit's own: replaced.
-            ready += prepare_cases(prediction.base, [point], folder, force=case_dir.exists() and not same,
-                                   report=report)[0]
+        # A prediction of other values (the fit went on since) is the fit's own: replaced.
+        other = is_case(case_dir) and read_case(case_dir).scene != prediction.base.load(overrides)
+        prepared, _ = prepare_cases(prediction.base, [point], folder, force=other, report=report)
+        ready += [(p, c) for p, c in prepared if not already_done(c, execution.retry)]
     if ready:
         report(f"predict: {len(ready)} run(s): {', '.join(p.name for p, _ in ready)}")
     execution.run(folder, [p.name for p in points], ready, report)

@@ -14,11 +14,11 @@ from pathlib import Path
 from typing import Sequence
 
 from ...errors import ConfigError, FoampileError
-from ...scene import MeasuredProfile, Scene, parse_override, preset_names, read_profile_csv
+from ...scene import MeasuredProfile, Scene, preset_names, read_profile_csv
 from ...scene.measured import GEOMETRY_KINDS, check_kind, has_measurement
 from ...scene.schema import AUTO
 from ...scene.validation import key_infos, key_type
-from ..grid import ASPECT_RATIO, Base, require_known_key
+from ..grid import ASPECT_RATIO, Axis, Base, check_sweep, require_known_key
 from .request import ExperimentEntry, FitRequest
 
 MEASURES = ("profile", "runout", "height", "runout+height", "targets")
@@ -207,11 +207,10 @@ def _keys(request: FitRequest) -> tuple[FitKey, ...]:
 def _check_bounds(base: Base, keys: Sequence[FitKey], where: str) -> Scene:
     """Load the scene at every corner of the bounds: a bound outside a key's range, or a corner that
     breaks a rule between keys (mu(I)'s mu_2 > mu_s), is refused before any run."""
-    fitted = {k.key for k in keys}
-    for given in base.sets:
-        key = ".".join(parse_override(given)[0])
-        if key in fitted:
-            raise ConfigError(f"{where}--set {key}: the key is being fitted (--vary): do not set it as well")
+    try:
+        check_sweep(base, [Axis(k.key, (), ()) for k in keys])  # a --set of a fitted key would be ignored
+    except ConfigError as error:
+        raise ConfigError(f"{where}{error}") from None
     for corner in itertools.product(*((k.low, k.high) for k in keys)):
         overrides = [f"{k.key}={v!r}" for k, v in zip(keys, corner)]
         try:
@@ -275,8 +274,6 @@ def _observation(entry: ExperimentEntry, request: FitRequest, keys: Sequence[Fit
     if profile is None and not targets:
         raise ConfigError(f"{where}nothing to fit to: give --experiment CSV (a measured deposit) or --target KEY=VALUE,"
                           " or a scene with an [experiment]")
-    if profile is not None and not (profile.h > 0).any():
-        raise ConfigError(f"{where}experiment profile {profile.path}: h is 0 everywhere: there is no deposit to fit")
     name = entry.name or scene.name
     observation = Observation(name, base, scene, profile, citation, targets, entry.weight, entry.uncertainty, attach)
     return replace(observation, measure=_measure(entry.measure or request.measure, observation, where))

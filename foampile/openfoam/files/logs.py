@@ -1,0 +1,158 @@
+"""What the solver leaves besides fields: the log lines foampile reads, and the ``grainsAtRest``
+function object's table across restart segments.
+
+PyFoam's log analysers need custom line analysers for all but two of the lines needed here and
+file a step's Courant number one step late, so the few patterns are matched here directly.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .layout import time_value
+
+GRAINS_AT_REST = "grainsAtRest"
+# The columns grainsAtRest writes (openfoam_src/functionObjects/grainsAtRest) and the names
+# foampile gives them; the log line and the .dat table carry the same ones.
+GRAINS_AT_REST_COLUMNS = (
+    ("kineticEnergy", "kinetic_energy_J_per_m"),
+    ("grainVolume", "grain_volume_m2"),
+    ("peakSpeed", "peak_speed_m_per_s"),
+    ("front", "front_m"),
+    ("atRest", "at_rest"),
+)
+
+_NUMBER = r"([-+0-9.eE]+|-?nan|-?inf)"
+# runTimeModifiable: the solver says so when it re-reads an edited dictionary.
+_RE_READ = re.compile(r"Re-reading object (\S+) from file")
+_LOG_PATTERNS = {
+    "time": re.compile(r"^Time = ([-+0-9.eE]+)\s*$"),
+    "courant": re.compile(r"^Courant Number mean: \S+ max: " + _NUMBER),
+    "delta_t": re.compile(r"^deltaT = " + _NUMBER),
+    # After every step: the solver's CPU time and wall-clock time since it started.
+    "execution": re.compile(r"^ExecutionTime = ([-+0-9.eE]+) s\s+ClockTime = ([-+0-9.eE]+) s"),
+    # After every step: the phase fraction's volume and bounds (the phase's name is the case's).
+    "phase_bounds": re.compile(r"^Phase-1 volume fraction = \S+\s+Min\(\S+\) = " + _NUMBER + r"\s+Max\(\S+\) = " + _NUMBER),
+    "rest_since": re.compile(rf"^{GRAINS_AT_REST} \S+: grains at rest since t = (\S+) s"),
+    GRAINS_AT_REST: re.compile(
+        rf"^{GRAINS_AT_REST} \S+: " + " ".join(f"{column} (\\S+)" for column, _ in GRAINS_AT_REST_COLUMNS)
+    ),
+}
+
+
+@dataclass(frozen=True)
+class LogLine:
+    """One line of interFoam's output that foampile reads: its kind and its numbers (or the name of
+    the dictionary it re-read)."""
+
+    kind: str  # time, courant, delta_t, execution, phase_bounds, rest_since, grainsAtRest or re_read
+    values: tuple[float, ...] = ()
+    name: str = ""
+
+
+def parse_log_line(line: str) -> LogLine | None:
+    for kind, pattern in _LOG_PATTERNS.items():
+        if m := pattern.match(line):
+            return LogLine(kind, tuple(float(g) for g in m.groups()))
+    if m := _RE_READ.search(line):  # after the name of the function that printed it
+        return LogLine("re_read", name=m.group(1))
+    return None
+
+
+@dataclass(frozen=True)
+class SolverCost:
+    """What one solver run (a segment of a case's run) cost, from its log."""
+
+    steps: int
+    cpu_time_s: float
+    clock_time_s: float
+
+    def __add__(self, other: "SolverCost") -> "SolverCost":
+        return SolverCost(self.steps + other.steps, self.cpu_time_s + other.cpu_time_s,
+                          self.clock_time_s + other.clock_time_s)
+
+
+NO_COST = SolverCost(0, 0.0, 0.0)
+
+
+def solver_cost(log: Path) -> SolverCost:
+    """The steps a solver log shows and the CPU and clock time of its last step (what it cost up to
+    where it ended, an interrupted run included)."""
+    steps, cpu, clock = 0, 0.0, 0.0
+    with open(log, errors="replace") as stream:
+        for line in stream:
+            parsed = parse_log_line(line.rstrip("\n"))
+            if parsed is None:
+                continue
+            if parsed.kind == "time":
+                steps += 1
+            elif parsed.kind == "execution":
+                cpu, clock = parsed.values
+    return SolverCost(steps, cpu, clock)
+
+
+def solver_iterations(log: Path) -> dict[str, float]:
+    """Mean linear-solver iterations per solve of each field, from a solver log."""
+    pattern = re.compile(r"Solving for (\S+), Initial residual = \S+, Final residual = \S+, No Iterations (\d+)")
+    counts: dict[str, list[int]] = {}
+    for line in Path(log).read_text(errors="replace").splitlines():
+        if m := pattern.search(line):
+            counts.setdefault(m.group(1), []).append(int(m.group(2)))
+    return {field: sum(n) / len(n) for field, n in counts.items()}
+
+
+def read_grains_at_rest(case: Path) -> dict[str, np.ndarray]:
+    """The grainsAtRest record of every time step, {"time_s": ..., "kinetic_energy_J_per_m": ...}.
+
+    A run continued from a later time T writes a new segment, ``postProcessing/grainsAtRest/T/``;
+    the segments are read in order, and what an earlier segment recorded after T (steps of an
+    interrupted run that were computed again) gives way to the later one. Empty if none was written.
+    """
+    width = 1 + len(GRAINS_AT_REST_COLUMNS)
+    segments = grains_at_rest_segments(case)
+    tables = []
+    for k, (start, path) in enumerate(segments):
+        data = _read_table(path, width)
+        if k + 1 < len(segments):
+            data = data[data[:, 0] <= segments[k + 1][0] * (1 + 1e-12)]
+        tables.append(data)
+    data = np.concatenate(tables) if tables else np.zeros((0, width))
+    names = ["time_s", *(name for _, name in GRAINS_AT_REST_COLUMNS)]
+    return {name: data[:, i] for i, name in enumerate(names)} if len(data) else {}
+
+
+def grains_at_rest_segments(case: Path) -> list[tuple[float, Path]]:
+    """Every table grainsAtRest wrote, as (start time, file), in the order they were written.
+
+    A run started again from the same time (one killed before its first write, then rerun from 0)
+    writes into the same folder: OpenFOAM keeps the earlier ``grainsAtRest.dat`` and names the new
+    table ``grainsAtRest_<start>.dat``. The later of two tables of one start is the one that counts.
+    """
+    folder = Path(case) / "postProcessing" / GRAINS_AT_REST
+    found = []
+    for entry in folder.iterdir() if folder.is_dir() else ():
+        if (start := time_value(entry.name)) is None or not entry.is_dir():
+            continue
+        for table in entry.glob(f"{GRAINS_AT_REST}*.dat"):
+            found.append((start, table.stat().st_mtime_ns, table.name != f"{GRAINS_AT_REST}.dat", table))
+    return [(start, table) for start, *_, table in sorted(found, key=lambda item: item[:3])]
+
+
+def _read_table(path: Path, width: int) -> np.ndarray:
+    """A function object's table; a last line cut short by a kill is dropped."""
+    rows = []
+    for line in path.read_text(errors="replace").splitlines():
+        if line.startswith("#") or not line.strip():
+            continue
+        cells = line.split()
+        try:
+            values = [float(c) for c in cells]
+        except ValueError:
+            values = []
+        if len(values) == width:
+            rows.append(values)
+    return np.array(rows, dtype=float).reshape(-1, width)
