@@ -96,8 +96,8 @@ def test_a_noisy_profile_gives_phi_within_half_a_degree_in_ten_runs(tmp_path: Pa
     # are both done.
     first, second, last = (out / f"friction_angle={v}" for v in ("29.75", "33.25", "40.25"))
     interrupt_while_running(command, last)
-    done = [status(first), status(second)]
-    assert [d["status"] for d in done] == ["at_rest", "at_rest"] and status(last)["status"] == "interrupted"
+    assert [status(c)["status"] for c in (first, second, last)] == ["at_rest", "at_rest", "interrupted"]
+    done = [(c / "run.json").read_bytes() for c in (first, second)]
     assert not record_of(out)["finished"]
 
     said = foampile(*command).stdout
@@ -106,7 +106,8 @@ def test_a_noisy_profile_gives_phi_within_half_a_degree_in_ten_runs(tmp_path: Pa
     assert record["runs"] <= 10 and abs(best - TRUE_PHI) <= 0.5, record["evaluations"]
     # ... having gone on where it stopped: the cases done were not run again, the one interrupted
     # went on from its last written time (its record of the steps has two segments).
-    assert record["runs_this_time"] <= record["runs"] - 2 and [status(first), status(second)] == done
+    assert record["runs_this_time"] <= record["runs"] - 2
+    assert [(c / "run.json").read_bytes() for c in (first, second)] == done
     assert len(list((last / "postProcessing" / "grainsAtRest").iterdir())) == 2
     low, high = record["interval"][PHI]
     assert low <= TRUE_PHI <= high and high - low < 4, "the interval holds the truth and says something"
