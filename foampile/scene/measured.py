@@ -178,12 +178,17 @@ def check_units(profile: MeasuredProfile, pile: Pile) -> None:
             )
 
 
+def indefinite_article(word: str) -> str:
+    return "an" if word[:1] in "aeiou" else "a"
+
+
 def check_kind(profile: MeasuredProfile, scene: Scene) -> None:
     """Refuse a profile measured in another kind of scene (its ``# kind:`` line) than ``scene``'s:
     a radius r is not a distance x from a back wall, nor a slot's deposit a wide channel's."""
     if profile.kind is not None and profile.kind != scene.geometry.kind:
         raise ConfigError(
-            f"experiment profile {profile.path} was measured in a {profile.kind} scene (its '# kind:' line):"
+            f"experiment profile {profile.path} was measured in {indefinite_article(profile.kind)} {profile.kind} scene (its"
+            " '# kind:' line):"
             f" allowed only with geometry.kind = {profile.kind} (this scene is {scene.geometry.kind})"
         )
 

@@ -78,7 +78,7 @@ def test_a_profile_says_the_kind_of_scene_it_was_measured_in(tmp_path: Path) -> 
     with pytest.raises(FoampileError, match="line 1: kind 'cone' is not allowed: choose one of plane, axisymmetric, slot"):
         read_profile_csv(write(tmp_path / "bad.csv", "# kind: cone\n" + PROFILE))
     # A scene of another kind refuses it at load; its own kind takes it.
-    with pytest.raises(ConfigError, match="was measured in a axisymmetric scene.*this scene is plane"):
+    with pytest.raises(ConfigError, match="was measured in an axisymmetric scene.*this scene is plane"):
         load_scene(preset="case-i", overrides=[f"experiment.profile={str(cone)!r}"])
     assert load_scene(preset="lube2004-sand", overrides=[f"experiment.profile={str(cone)!r}"]).experiment.profile
 

@@ -122,7 +122,7 @@ def test_bad_input_is_one_line_before_any_run(capsys: pytest.CaptureFixture[str]
 def test_a_profile_of_another_kind_of_scene_is_refused(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     csv = write_profile(tmp_path / "cone.csv", "# kind: axisymmetric\n")
     message = refused(capsys, tmp_path, "--preset", "case-i", *PHI_VARY, "--experiment", str(csv))
-    assert "was measured in a axisymmetric scene" in message and "this scene is plane" in message
+    assert "was measured in an axisymmetric scene" in message and "this scene is plane" in message
     # ... and not where the kind is the scene's.
     spec = build_spec(request_from(CommandLine(preset="lube2004-sand", experiment=csv, vary=PHI_VARY[1:])))
     assert spec.measure == "profile" and spec.observations[0].profile.kind == "axisymmetric"

@@ -15,7 +15,7 @@ from typing import Sequence
 
 from ...errors import ConfigError, FoampileError
 from ...scene import MeasuredProfile, Scene, preset_names, read_profile_csv
-from ...scene.measured import GEOMETRY_KINDS, check_kind, has_measurement
+from ...scene.measured import GEOMETRY_KINDS, check_kind, has_measurement, indefinite_article
 from ...scene.schema import AUTO
 from ...scene.validation import key_infos, key_type
 from ..grid import ASPECT_RATIO, Axis, Base, check_sweep, require_known_key
@@ -247,8 +247,8 @@ def _observation(entry: ExperimentEntry, request: FitRequest, keys: Sequence[Fit
     if entry.kind is not None and entry.kind not in GEOMETRY_KINDS:
         raise ConfigError(f"{where}kind = {entry.kind!r} is not allowed: choose one of {', '.join(GEOMETRY_KINDS)}")
     if entry.kind is not None and entry.kind != scene.geometry.kind:
-        raise ConfigError(f"{where}the experiment was measured in a {entry.kind} scene: allowed only with"
-                          f" geometry.kind = {entry.kind} (this scene is {scene.geometry.kind})")
+        raise ConfigError(f"{where}the experiment was measured in {indefinite_article(entry.kind)} {entry.kind} scene:"
+                          f" allowed only with geometry.kind = {entry.kind} (this scene is {scene.geometry.kind})")
     targets = _targets(entry.targets, scene, where)
     spec = scene.experiment
     profile, citation, attach = None, entry.citation, False
