@@ -177,6 +177,24 @@ def cmd_gather(args: argparse.Namespace) -> int:
     return sweep_exit_code(results)
 
 
+def cmd_fit(args: argparse.Namespace) -> int:
+    """The scene keys whose runs best reproduce measured deposits; fit.json, fit.csv, fit.png in OUT_DIR."""
+    from ..studies import CommandLine, Execution, SlurmOptions, format_fit, request_from, run_fit
+
+    options = CommandLine(
+        config=Path(args.config) if args.config else None, preset=args.preset, sets=tuple(args.set),
+        experiment=args.experiment, citation=args.citation, targets=tuple(args.target), uncertainty=args.uncertainty,
+        vary=tuple(args.vary), tolerances=tuple(args.tolerance), measure=args.measure, max_runs=args.max_runs,
+        coarse=args.coarse, predict=tuple(args.predict),
+    )
+    execution = Execution(args.jobs, args.np, args.retry, args.force,
+                          SlurmOptions(args.partition, args.time_limit) if args.slurm else None)
+    record = run_fit(request_from(options), Path(args.out_dir), execution, report=lambda m: say(f"fit: {m}"))
+    say(format_fit(record, Path(args.out_dir)))
+    say(f"next: foampile report {args.out_dir} -o {Path(args.out_dir) / 'report'}")
+    return 0
+
+
 def cmd_report(args: argparse.Namespace) -> int:
     """An HTML report with PNG figures of one or more cases or sweeps."""
     from ..report import write_report

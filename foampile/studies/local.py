@@ -23,6 +23,7 @@ from typing import Any, Callable, Sequence
 
 from ..errors import ConfigError
 from ..openfoam.install import require_openfoam
+from ..results.figures import pyplot
 from ..run import Status
 from ..run.parallel import usable_cores
 from .grid import Axis, Base, Keep, Point
@@ -95,7 +96,7 @@ def run_sweep(
     report(f"{len(to_run)} case(s) to run in {out_dir}, {min(jobs, max(1, len(to_run)))} at a time"
            + (f" on {ranks} ranks each" if ranks > 1 else "")
            + (f"; {len(done)} already done" if done else "") + (f"; {len(invalid)} invalid" if invalid else ""))
-    _run_concurrently(to_run, jobs, retry, ranks, results, save, report, counted=len(points) - len(to_run))
+    run_concurrently(to_run, jobs, retry, ranks, results, save, report, counted=len(points) - len(to_run))
     return [results[n] for n in order]
 
 
@@ -103,7 +104,7 @@ def _raise_interrupt(signum: int, frame: Any) -> None:
     raise KeyboardInterrupt
 
 
-def _run_concurrently(
+def run_concurrently(
     ready: list[tuple[Point, Path]],
     jobs: int,
     retry: bool,
@@ -120,6 +121,9 @@ def _run_concurrently(
     cases of the sweep are done already (invalid, or finished before): the (n/m) count includes them.
     """
     context = multiprocessing.get_context("fork")  # `python -m foampile` cannot be re-imported by spawn
+    # Every worker's post-processing draws with pyplot, whose import takes 0.9 s here: imported once
+    # in this process, each forked worker starts with it (a tenth of a 10 mm Case I run's time).
+    pyplot()
     pending = list(ready)
     running: dict[str, tuple[Point, Path, Any, float]] = {}
     done, total = counted, counted + len(ready)
