@@ -133,12 +133,15 @@ def test_a_plug_stops_where_the_law_says_and_stays_at_rest(layers: dict[str, Pat
     p = files.read_scalar(case, "0.05", "p")
     assert np.allclose(p, P0, rtol=1e-6), "uniform pressure"
     u = rows(case, "0.05")
-    assert np.ptp(u) < 1e-9, "a plug"
+    # A plug to the momentum solve's tolerance (granularInterFoam's relTol 0.01: 1e-7 of the speed).
+    assert np.ptp(u) < 1e-6 * np.abs(u).max(), "a plug"
     assert abs(u.mean() - (U0 - rate * 0.05)) < 0.015 * U0, "the continuous law, u0 - 2 mu_w p0 t / (rho W)"
     implicit = U0
     for _ in range(round(0.05 / STEP)):
         implicit = implicit**2 / (implicit + rate * STEP)
-    assert u.mean() == pytest.approx(implicit, rel=1e-6), "the implicit sink, step by step"
+    # To the momentum solve's tolerance: each step's is 1 % of its residual (granularInterFoam), and
+    # 25 steps leave 1.4e-5 of the speed.
+    assert u.mean() == pytest.approx(implicit, rel=1e-4), "the implicit sink, step by step"
     for late in ("0.1", "0.15"):
         u = files.read_vector(case, late, "U")[:, 0]
         # At rest, not pushed back: within the regularisation speed of zero, not below it.

@@ -21,6 +21,7 @@ import numpy as np
 import pytest
 
 from foampile.case import write_case
+from foampile.openfoam import files
 from foampile.openfoam.files import set_entries
 from foampile.openfoam.tools import run_tool
 from foampile.scene import load_scene
@@ -39,7 +40,7 @@ def stepped_case(tmp_path_factory: pytest.TempPathFactory, library: Path) -> Pat
     write_case(scene, case, library)
     set_entries(case / "system" / "controlDict", {"writeControl": "timeStep", "writeInterval": 1,
                                                   "adjustTimeStep": "no", "deltaT": 0.002, "endTime": 0.012})
-    for tool in (["blockMesh"], ["setFields"], ["interFoam"], ["postProcess", "-func", "grad(U)"]):
+    for tool in (["blockMesh"], ["setFields"], [files.case_application(case)], ["postProcess", "-func", "grad(U)"]):
         run_tool(case, tool)
     return case
 

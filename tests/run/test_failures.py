@@ -85,9 +85,11 @@ def test_creeping_says_why_truly(progress: Progress, says: str) -> None:
 
 
 def test_a_run_that_loses_boundedness_is_stopped_as_post_would_refuse_it(tmp_path: Path, library: Path) -> None:
-    # Courant numbers of 10 are allowed, and the grain fraction then leaves [0, 1]: the run used to
-    # end "at rest" with exit 0 and post refused the case.
-    failed = provoke(tmp_path, library, "numerics.max_courant=10", "numerics.max_alpha_courant=10")
+    # Courant numbers of 10 are allowed, and interFoam's grain fraction then leaves [0, 1]: the run used
+    # to end "at rest" with exit 0 and post refused the case. (granularInterFoam at 10 diverges
+    # outright: its grains' speed gives it away first.)
+    failed = provoke(tmp_path, library, "numerics.max_courant=10", "numerics.max_alpha_courant=10",
+                     "numerics.solver=interFoam")
     assert failed.record.status == "diverged" and "the grain fraction spans" in failed.record.reason
 
 

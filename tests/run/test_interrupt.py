@@ -75,14 +75,18 @@ def test_interrupted_run_stops_its_solver_and_continues(tmp_path: Path, library:
 
     messages: list[str] = []
     record = run_case(case, report=messages.append)
-    assert any(m.startswith("interFoam: continuing from t = 0.0") for m in messages), messages
+    continued = [float(m.split("t = ")[1].split()[0]) for m in messages
+                 if m.startswith("granularInterFoam: continuing from t = ")]
+    # From the last time written before the signal (the solver is quick: 0.06 s or a little later).
+    assert continued and 0.06 <= continued[0] < record.time_to_rest_s, messages
     assert record.ok
 
 
 def test_a_run_killed_before_its_first_write_runs_again_to_rest_and_post_agrees(tmp_path: Path,
                                                                                  library: Path) -> None:
     case = tmp_path / "c"
-    write_case(load_scene(preset="case-i"), case, library)  # fields written every 0.05 s
+    # Fields written every 0.2 s: the solver reaches 0.05 s within a second of 0.01 s.
+    write_case(load_scene(preset="case-i", overrides=["numerics.write_interval=0.2"]), case, library)
     process = start_run(case, until="\nTime = 0.01")
     process.send_signal(signal.SIGTERM)
     assert process.wait(timeout=30) == 130
@@ -135,7 +139,9 @@ def test_a_resumed_run_reports_the_rest_and_history_of_an_uninterrupted_one(tmp_
 
 def test_a_second_run_of_a_case_in_use_is_refused_naming_the_first(tmp_path: Path, library: Path) -> None:
     case = tmp_path / "c"
-    write_case(load_scene(preset="case-i"), case, library)
+    # Rest checked from 0.9 s only, so that the first run is still going when the second asks (the
+    # collapse itself is over in 3 s of wall time).
+    write_case(load_scene(preset="case-i", overrides=["rest.check_from=0.9"]), case, library)
     first = start_run(case)
     second = subprocess.run([sys.executable, "-m", "foampile", "run", str(case)], capture_output=True, text=True,
                             timeout=60)

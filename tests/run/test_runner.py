@@ -85,7 +85,7 @@ def test_a_run_capped_before_rest_is_creeping_and_retry_continues_it(tmp_path: P
     messages: list[str] = []
     with pytest.raises(RunFailed) as again:
         run_case(case, retry=True, report=messages.append)
-    assert "interFoam: continuing from t = 0.02 s" in messages
+    assert "granularInterFoam: continuing from t = 0.02 s" in messages
     assert again.value.record.simulated_time_s == pytest.approx(0.04)
 
 
@@ -117,6 +117,6 @@ def test_a_time_folder_cut_short_by_a_kill_is_set_aside(tmp_path: Path, library:
     with pytest.raises(RunFailed):
         run_case(case, report=messages.append)
     assert "t = 0.02 s was written only in part (an interrupted run): set aside as 0.02.incomplete" in messages
-    assert "interFoam: continuing from t = 0.01 s" in messages
+    assert "granularInterFoam: continuing from t = 0.01 s" in messages
     assert (case / "0.02.incomplete" / "U").is_file()
     assert (case / "0.02" / "p_rgh").is_file(), "the rerun wrote t = 0.02 s again, whole"

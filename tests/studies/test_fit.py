@@ -71,7 +71,7 @@ def interrupt_while_running(command: list[str], case: Path) -> str:
                                preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline:
-        log = case / "log.interFoam"
+        log = case / "log.granularInterFoam"
         if log.is_file() and "\nTime = 0.2" in log.read_text(errors="replace"):
             break
         time.sleep(0.1)

@@ -19,6 +19,7 @@ read, written and run through foampile's own OpenFOAM layer (``foampile.openfoam
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import subprocess
 import time
@@ -53,8 +54,10 @@ def run_tools(case: Path, *tools: str) -> float:
     return time.monotonic() - started
 
 
+@functools.lru_cache(maxsize=None)
 def solver_log_path(case: Path) -> Path:
-    """The log of the case's solver, log.<application>."""
+    """The log of the case's solver, log.<application> (read once: the runtime tests edit
+    controlDict while the solver runs, and a half-written file cannot be parsed)."""
     return case / f"log.{files.case_application(case)}"
 
 
