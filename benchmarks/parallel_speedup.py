@@ -1,12 +1,14 @@
 """Benchmark 3: speed-up on 2 MPI ranks for a case of 20k cells or more.
 
-    python benchmarks/parallel_speedup.py [--cell-size 0.002] [--steps 300] [--repeats 3] [--split x|y]
+    python benchmarks/parallel_speedup.py [--solver granularInterFoam|interFoam] [--cell-size 0.002]
+                                          [--steps 300] [--repeats 3] [--split x|y]
 
 Case II at 2 mm cells (22,752 cells) takes the same fixed number of time steps from rest, serial and
 on 2 ranks (decomposePar along x, mpirun as root); the medians and their ratio are printed and
-appended to results/parallel_speedup.csv. The step, 4e-4 s, is about the mean Courant-limited
-step of that run to rest (2237 steps to t = 0.84 s), with the scene's own pressure correctors
-(13 at 2 mm), so the work per step is what a real run does.
+appended to results/parallel_speedup.csv. The step is about the mean Courant-limited step of that
+run to rest with the solver's own settings, so the work per step is what a real run does:
+granularInterFoam 8e-4 s (Courant 0.5 over the grains, 2 correctors), interFoam 4e-4 s (2237 steps
+to t = 0.84 s at Courant 0.25, 13 correctors at 2 mm).
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from foampile.openfoam.files import cell_count
 
 # decomposeParDict entries per way of cutting the box in two (Debian's OpenFOAM is built without
 # scotch: its decomposition exits in dummyScotchDecomp).
+STEPS = {"granularInterFoam": 8e-4, "interFoam": 4e-4}
 SPLITS = {"x": {"method": "simple", "simpleCoeffs.n": "(2 1 1)"},
           "y": {"method": "simple", "simpleCoeffs.n": "(1 2 1)"}}
 
@@ -33,15 +36,18 @@ def main() -> None:
     parser.add_argument("--cell-size", type=float, default=0.002)
     parser.add_argument("--steps", type=int, default=300)
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--delta-t", type=float, default=4e-4)
+    parser.add_argument("--solver", choices=sorted(STEPS), default="granularInterFoam")
+    parser.add_argument("--delta-t", type=float, help="the fixed step [s] (default: the solver's, STEPS)")
     parser.add_argument("--split", choices=sorted(SPLITS), default="x",
                         help="how the box is cut in two: along x (foampile's) or along y")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
-        base = render(Path(tmp) / "base", "case-ii", [f"numerics.cell_size={args.cell_size}"])
+        base = render(Path(tmp) / "base", "case-ii", [f"numerics.cell_size={args.cell_size}",
+                                                         f"numerics.solver={args.solver}"])
         foam(base, "blockMesh")
         foam(base, "setFields")
-        fixed_steps(base, args.steps, args.delta_t)
+        delta_t = args.delta_t or STEPS[args.solver]
+        fixed_steps(base, args.steps, delta_t)
         cells = cell_count(base)
         medians = {}
         rows = []
@@ -51,13 +57,14 @@ def main() -> None:
                 case = Path(tmp) / f"np{ranks}-{repeat}"
                 shutil.copytree(base, case)
                 if ranks == 1:
-                    walls.append(foam(case, "interFoam"))
+                    walls.append(foam(case, args.solver))
                 else:
                     edit(case, "system/decomposeParDict", {"numberOfSubdomains": 2, **SPLITS[args.split]})
                     foam(case, "decomposePar")
-                    walls.append(foam(case, "mpirun", "-np", "2", "interFoam", "-parallel", log="log.interFoam"))
+                    walls.append(foam(case, "mpirun", "-np", "2", args.solver, "-parallel", log=f"log.{args.solver}"))
             medians[ranks] = statistics.median(walls)
-            rows.append({"cells": cells, "steps": args.steps, "ranks": ranks, "split": args.split,
+            rows.append({"solver": args.solver, "delta_t_s": delta_t, "cells": cells, "steps": args.steps,
+                         "ranks": ranks, "split": args.split,
                          "median_wall_s": round(medians[ranks], 3),
                          "walls_s": " ".join(f"{w:.2f}" for w in walls)})
             print(rows[-1], flush=True)

@@ -2,12 +2,14 @@
 
     python benchmarks/time_step.py [--scenes case-i,case-ii,peer] [--cell-sizes 0.01,0.005,0.0025]
 
-For each scene and cell size, two runs to rest in one invocation, serially:
+For each scene and cell size, two runs of stock interFoam to rest in one invocation, serially (the
+comparison of issue 11; granularInterFoam against interFoam is benchmark 6, coupling.py):
 
 - before: the step capped at 80 dx^2 / nu_max with 3 pressure correctors and Courant numbers of 0.5
   (foampile's defaults until issue 11; only the relaxation factor of 1 that they also had cannot be
   set from a scene, so the "before" here runs without it, as everything now does);
-- after: the defaults (Courant-limited steps, pressure correctors 0.025 m / dx, Courant numbers 0.25).
+- after: interFoam's defaults (Courant-limited steps, pressure correctors 0.025 m / dx, Courant
+  numbers 0.25).
 
 Printed and appended to results/time_step.csv: steps, wall time, time to rest, runout and final height
 of each, the wall-time ratio before/after, and, per scheme, how the steps grow from one cell size to
@@ -75,7 +77,7 @@ def main() -> None:
             scene_args = SCENES[name]
             cells = [float(c) for c in args.cell_sizes.split(",")] if args.cell_sizes else CELL_SIZES[name]
             for cell in cells:
-                base = [f"numerics.cell_size={cell}"]
+                base = [f"numerics.cell_size={cell}", "numerics.solver=interFoam"]
                 for scheme, extra in (("before", before(scene_args, cell)), ("after", [])):
                     row = {"scene": name, "cell_m": cell, "scheme": scheme,
                            **run(Path(tmp), f"{name}-{cell}-{scheme}", scene_args, base + extra)}

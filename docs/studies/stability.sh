@@ -2,6 +2,8 @@
 # The stability maps of docs/speed-accuracy.md: Case I swept over the regularisation, alpha, the
 # cell size, the maximum Courant number and the pressure correctors; each run classified by the runner.
 # Writes docs/studies/stability/<map>.csv and .png; cases in ${STUDY_WORK:-/tmp/foampile-studies}.
+# With the default solver, granularInterFoam; the maps of stock interFoam (issue 11) are kept as
+# stability/interFoam-<map>.* (made with `--set numerics.solver=interFoam` and its own counts).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 work="${STUDY_WORK:-/tmp/foampile-studies}/stability"
@@ -19,15 +21,17 @@ for name in $names; do
     case "$name" in
         beta-courant) map "$name" numerics.max_courant rheology.beta numerics.pressure_correctors \
             "MohrCoulombVonMises, 5 mm: beta x max Courant x pressure correctors" \
+            --set rheology.regularisation=paper \
             --vary rheology.beta=0.0075,0.075,0.75 --vary numerics.max_courant=0.25,0.5,1,2 \
             --vary 'numerics.pressure_correctors="auto",3' ;;
         alpha-cells) map "$name" numerics.max_courant rheology.alpha numerics.cell_size \
             "MohrCoulombVonMises: alpha x max Courant x cell size" \
+            --set rheology.regularisation=paper \
             --vary rheology.alpha=0,1,10 --vary numerics.max_courant=0.5,2 --vary numerics.cell_size=0.005,0.0033 ;;
         mui-cap-courant) map "$name" numerics.max_courant rheology.viscosity_cap numerics.cell_size \
             "mu(I) (glass beads), cap regularisation: cap x max Courant x cell size" \
             --set rheology.model=muI --set rheology.regularisation=cap --set domain.runout_margin=2 \
-            --vary rheology.viscosity_cap=0.5,2,10 --vary numerics.max_courant=0.25,0.5,1,2 \
+            --vary rheology.viscosity_cap=2,100,1000 --vary numerics.max_courant=0.25,0.5,1,2 \
             --vary numerics.cell_size=0.005,0.0033 ;;
         *) echo "unknown map $name" >&2; exit 2 ;;
     esac
