@@ -1,4 +1,4 @@
-"""Benchmark 6: interFoam against granularInterFoam, to rest, with a per-step profile of where the time goes.
+"""Benchmark 7: interFoam against granularInterFoam, to rest, with a per-step profile of where the time goes.
 
     python benchmarks/coupling.py [--scenes case-i,case-ii,peer,peer-cap100] [--cell-sizes 0.005,0.0025]
                                   [--solvers interFoam,granularInterFoam] [--repeats 1]

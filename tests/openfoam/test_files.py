@@ -94,6 +94,7 @@ def test_a_granular_log_says_what_each_step_did() -> None:
     first = steps[0]
     assert first.count("p_rgh") == 2 and first.solves["p_rgh"] == [1, 4] and first.solves["Ux"] == [2, 4]
     assert first.count("alpha.grains") == 1 and first.count("nothing") == 0
+    assert first.residuals["p_rgh"] == [0.00010406975, 5.2188104e-05], "each corrector's start, in order"
     assert first.profile == {"alpha": 0.002668701, "viscosity": 0.000490859, "momentum": 0.004361814,
                              "pressure": 0.00278001, "pressureSolve": 0.002601514, "other": 8.7323e-05}
     # The grains' Courant number is the one the step and foampile's checks go by, not the air's.
@@ -159,6 +160,18 @@ simpleCoeffs { n (2 1 1); delta 0.001; }
     assert data["numberOfSubdomains"] == 4 and data["method"] == "simple"
     assert str(data["simpleCoeffs"]["n"]) == "(4 1 1)" and data["simpleCoeffs"]["delta"] == 0.001
     assert not list(tmp_path.glob(".*")), "written in one step, no partial file left"
+
+
+def test_entries_whose_keys_hold_dots_are_named_by_a_tuple(tmp_path: Path) -> None:
+    path = tmp_path / "fvSolution"
+    path.write_text(foam_file("dictionary", "fvSolution", """
+solvers { "U.*" { solver smoothSolver; relTol 0.01; } }
+PIMPLE { nCorrectors 2; }
+"""))
+    files.set_entries(path, {("solvers", '"U.*"', "relTol"): 0, "PIMPLE.coupling": "granular"})
+    data = files.read_dictionary(path)
+    assert data["solvers"]["Ux"]["relTol"] == 0 and data["solvers"]["Uy"]["solver"] == "smoothSolver"
+    assert data["PIMPLE"] == {"nCorrectors": 2, "coupling": "granular"}
 
 
 def test_an_unreadable_dictionary_is_one_clear_error(tmp_path: Path) -> None:

@@ -6,8 +6,10 @@ than the air (numerics.pressure_correctors "auto": 5 at 5 mm, 10 at 2.5 mm, 20 a
 its own pressure solve; granularInterFoam's two correctors converge the same loop on any mesh
 (docs/model.md, "The pressure-velocity coupling"). Measured on Case I here: the count of pressure
 solves in every step of the log is 2 at 10 mm and at 5 mm, and the deposit is interFoam's (Courant
-0.25 over every cell, its converged loop) to within 1 % at 5 mm (runout +0.0 %, final height
--0.1 % on this machine); at 2.5 mm too (benchmarks/coupling.py). Halving granularInterFoam's
+0.25 over every cell, its converged loop) to within 1 % at 5 mm (runout +0.8 %, final height
+-0.3 % on this machine, 2026-12-17: granularInterFoam's Courant 0.5 over the grains against
+interFoam's 0.25; at interFoam's own step the two agree to 0.2 %, docs/studies/coupling/), and at
+2.5 mm to +0.5 % / -0.2 % (benchmarks/coupling.py). Halving granularInterFoam's
 Courant number changes its deposit by under 1 % (tests/run/test_time_step.py).
 """
 

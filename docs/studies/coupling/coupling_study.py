@@ -27,13 +27,13 @@ from __future__ import annotations
 import csv
 import math
 import os
-import re
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 from foampile.openfoam import files
+from foampile.results import read_summary
 
 HERE = Path(__file__).resolve().parent
 WORK = Path(os.environ.get("STUDY_WORK", "/tmp/foampile-studies")) / "coupling"
@@ -41,26 +41,6 @@ WORK = Path(os.environ.get("STUDY_WORK", "/tmp/foampile-studies")) / "coupling"
 CASE_I = ("case-i", [])
 CASE_II = ("case-ii", [])
 ALL_CELLS_025 = ["numerics.max_courant=0.25", "numerics.max_alpha_courant=0.25"]
-
-
-def _set_block(text: str, header: str, entries: dict[str, str]) -> str:
-    """Set ``key value;`` entries inside the first block whose header line matches ``header``."""
-    match = re.search(header + r"\s*\n\s*\{", text, re.M)
-    if match is None:
-        raise SystemExit(f"no block {header!r} in fvSolution")
-    start = match.end()
-    depth, end = 1, start
-    while depth:
-        depth += {"{": 1, "}": -1}.get(text[end], 0)
-        end += 1
-    body = text[start:end - 1]
-    for key, value in entries.items():
-        pattern = re.compile(rf"^(\s*){re.escape(key)}\s+[^;]*;", re.M)
-        if pattern.search(body):
-            body = pattern.sub(lambda m: f"{m.group(1)}{key} {value};", body, count=1)
-        else:
-            body += f"        {key} {value};\n    "
-    return text[:start] + body + text[end - 1:]
 
 
 def run(experiment: str, name: str, preset: str, sets: list[str], pimple: dict[str, str] | None = None,
@@ -71,17 +51,12 @@ def run(experiment: str, name: str, preset: str, sets: list[str], pimple: dict[s
     case.parent.mkdir(parents=True, exist_ok=True)
     setup = ["foampile", "setup", "--preset", preset, *[a for s in sets for a in ("--set", s)], str(case)]
     subprocess.run(setup, check=True, stdout=subprocess.DEVNULL)
-    fv = case / "system" / "fvSolution"
-    text = fv.read_text()
-    if pimple:
-        text = _set_block(text, r"^PIMPLE", pimple)
-    if p_rgh:
-        text = _set_block(text, r"^    p_rgh", p_rgh)
-    if u:
-        text = _set_block(text, r'^    "U\.\*"', u)
-    if alpha:
-        text = _set_block(text, r'^    "alpha\.grains\.\*"', alpha)
-    fv.write_text(text)
+    changes = {**{("PIMPLE", k): v for k, v in (pimple or {}).items()},
+               **{("solvers", "p_rgh", k): v for k, v in (p_rgh or {}).items()},
+               **{("solvers", '"U.*"', k): v for k, v in (u or {}).items()},
+               **{("solvers", '"alpha.grains.*"', k): v for k, v in (alpha or {}).items()}}
+    if changes:
+        files.set_entries(case / "system" / "fvSolution", changes)
     done = subprocess.run(["foampile", "run", str(case)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     row = {"experiment": experiment, "run": name, "preset": preset, "sets": " ".join(sets),
            "changes": " ".join(f"{k}={v}" for d in (pimple, p_rgh, u, alpha) if d for k, v in d.items()),
@@ -93,29 +68,23 @@ def run(experiment: str, name: str, preset: str, sets: list[str], pimple: dict[s
         solves = [s.count("p_rgh") for s in steps[:-1]]
         row.update(steps=len(steps), cpu_s=round(cost.cpu_time_s, 2),
                    pressure_solves_per_step=round(sum(solves) / max(1, len(solves)), 2),
-                   residual_reduction_per_corrector=_reduction(log))
+                   residual_reduction_per_corrector=_reduction(steps))
     if done.returncode == 0:
-        post = subprocess.run(["foampile", "post", str(case)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                              text=True)
-        summary = case / "post" / "summary.json"
-        if post.returncode == 0 and summary.is_file():
-            import json
-
-            data = json.loads(summary.read_text())
-            row.update(runout_m=round(data["runout_m"], 5), final_height_m=round(data["final_height_m"], 5),
-                       at_rest=data["at_rest"])
+        subprocess.run(["foampile", "post", str(case)], stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+        summary = read_summary(case)
+        if summary is not None:
+            row.update(runout_m=round(summary.runout_m, 5), final_height_m=round(summary.final_height_m, 5),
+                       at_rest=summary.at_rest)
     print(" ".join(f"{k}={v}" for k, v in row.items()), flush=True)
     return row
 
 
-def _reduction(log: Path) -> float | None:
+def _reduction(steps: list[files.StepWork]) -> float | None:
     """The geometric mean, over the steps, of the pressure's initial residual from one corrector to
     the next (how much one corrector converges the coupled loop)."""
-    ratios = []
-    text = log.read_text(errors="replace")
-    for step in text.split("\nTime = ")[1:]:
-        residuals = [float(r) for r in re.findall(r"Solving for p_rgh, Initial residual = (\S+),", step)]
-        ratios += [math.log(a / b) for a, b in zip(residuals, residuals[1:]) if a > 0 and b > 0]
+    ratios = [math.log(a / b) for step in steps for a, b in zip(step.residuals.get("p_rgh", []),
+                                                                  step.residuals.get("p_rgh", [])[1:])
+              if a > 0 and b > 0]
     return round(math.exp(sum(ratios) / len(ratios)), 2) if ratios else None
 
 

@@ -47,17 +47,28 @@ def read_dictionary(path: Path, *, whole_lists: bool = False) -> dict[str, Any]:
     return dict(_parsed(Path(path), **options).content)
 
 
-def set_entries(path: Path, entries: Mapping[str, Any]) -> None:
-    """Set entries (``"simpleCoeffs.n"`` names a sub-dictionary's entry) and write the file back whole."""
+def set_entries(path: Path, entries: Mapping[str | tuple[str, ...], Any]) -> None:
+    """Set entries and write the file back whole. ``"simpleCoeffs.n"`` names a sub-dictionary's
+    entry; a tuple names one whose keys hold dots themselves (``("solvers", '"U.*"', "relTol")``).
+    A missing entry of an existing sub-dictionary is added."""
     path = Path(path)
     parsed = _parsed(path)
-    for dotted, value in entries.items():
-        *parents, key = dotted.split(".")
+    for name, value in entries.items():
+        *parents, key = name if isinstance(name, tuple) else name.split(".")
         table = parsed
         for part in parents:
-            table = table[part]
+            table = _sub_dictionary(table, part)
         table[key] = value
     write_text(path, str(parsed))
+
+
+def _sub_dictionary(table: Any, key: str) -> Any:
+    """``table[key]``, where a quoted key (``'"U.*"'``) is the pattern entry written so, not the
+    first entry whose pattern a name matches (PyFoam's lookup)."""
+    for pattern, _, value in getattr(table, "_regex", []):
+        if pattern == key:
+            return value
+    return table[key]
 
 
 def read_header(path: Path) -> dict[str, Any]:
