@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import datetime
+import os
 import platform
 from pathlib import Path
 from typing import Iterable, Mapping
@@ -17,7 +18,8 @@ from foampile.case import write_case
 from foampile.openfoam.build import library_path
 from foampile.openfoam.files import set_entries
 from foampile.openfoam.tools import run_tool
-from foampile.scene import load_scene
+from foampile.run import RunFailed, RunRecord, run_case
+from foampile.scene import Scene, load_scene
 
 RESULTS_DIR = Path(__file__).resolve().parent / "results"
 
@@ -25,6 +27,17 @@ RESULTS_DIR = Path(__file__).resolve().parent / "results"
 def render(case: Path, preset: str, overrides: Iterable[str] = ()) -> Path:
     write_case(load_scene(preset=preset, overrides=list(overrides)), case, library_path(report=lambda m: None))
     return case
+
+
+def run_scene(scene: Scene, case: Path) -> RunRecord:
+    """Write the scene's case and run it as `foampile run` does, quietly; the record of a failed run
+    too (its status says how it ended)."""
+    write_case(scene, case, library_path(report=lambda m: None))
+    with open(os.devnull, "w") as quiet:
+        try:
+            return run_case(case, report=lambda m: None, progress_stream=quiet)
+        except RunFailed as failed:
+            return failed.record
 
 
 def foam(case: Path, *args: str, log: str | None = None) -> float:

@@ -74,9 +74,7 @@ def set_internal_field(path: Path, kind: str, values: Sequence[Any]) -> None:
 
 def mesh_cell_centres(case: Path) -> np.ndarray:
     """The mesh's cell centres as (cells, 3), read from constant/polyMesh."""
-    from fluidfoam import readmesh
-
-    return np.asarray(readmesh(str(case), verbose=False), dtype=float).T
+    return files.cell_centres(case)
 
 
 def start_tool(case_dir: Path, args: list[str], log_name: str | None = None) -> subprocess.Popen[bytes]:

@@ -16,7 +16,7 @@ wmake's ``Make/files`` and ``Make/options`` are read beside their only user, ``o
 """
 
 from .dictionaries import case_application, case_libraries, foam_number, read_dictionary, read_header, set_entries, write_text
-from .fields import field_classes, read_cell_fields, read_scalar, read_vector
+from .fields import cell_centres, field_classes, read_cell_fields, read_scalar, read_vector
 from .layout import (
     cell_count, data_root, has_mesh, processor_count, processor_roots, time_folder_complete, time_value,
     written_times,
@@ -27,7 +27,7 @@ from .logs import (
 )
 
 __all__ = [
-    "GRAINS_AT_REST", "GRAINS_AT_REST_COLUMNS", "LogLine", "NO_COST", "SolverCost", "case_application", "case_libraries", "cell_count",
+    "GRAINS_AT_REST", "GRAINS_AT_REST_COLUMNS", "LogLine", "NO_COST", "SolverCost", "case_application", "case_libraries", "cell_centres", "cell_count",
     "data_root", "field_classes", "foam_number", "grains_at_rest_segments", "has_mesh", "parse_log_line",
     "processor_count", "processor_roots", "read_cell_fields", "read_dictionary", "read_grains_at_rest",
     "read_header", "read_scalar", "read_vector", "set_entries", "solver_cost", "solver_iterations", "step_work", "StepWork",

@@ -109,6 +109,14 @@ def read_vector(case: Path, time_name: str, name: str) -> np.ndarray:
     return _read_field(case, time_name, name, 3)
 
 
+def cell_centres(case: Path) -> np.ndarray:
+    """The mesh's cell centres as (cells, 3), read from constant/polyMesh (a case that is not decomposed)."""
+    from fluidfoam import readmesh  # imported here: slow to load
+
+    path = Path(case) / "constant" / "polyMesh"
+    return _fluidfoam("mesh", path, lambda: readmesh(str(case), verbose=False)).T
+
+
 def field_classes(time_dir: Path) -> dict[str, str]:
     """{field name: volScalarField | volVectorField} for the cell fields written in one time folder."""
     found = {}
