@@ -23,18 +23,14 @@ Case I also at 1.25 mm (CELL_SIZES), where interFoam needs 20 correctors.
 from __future__ import annotations
 
 import argparse
-import os
 import statistics
 import tempfile
 from pathlib import Path
 
-from _common import append
+from _common import append, run_scene
 
-from foampile.case import write_case
 from foampile.openfoam import files
-from foampile.openfoam.build import library_path
 from foampile.results import post_process
-from foampile.run import RunFailed, run_case
 from foampile.scene import load_scene
 
 PEER = Path(__file__).resolve().parent / "scenes" / "peer-2d.toml"
@@ -54,12 +50,7 @@ def run(root: Path, name: str, scene_args: dict, overrides: list[str]) -> dict:
     scene = load_scene(scene_args.get("path"), preset=scene_args.get("preset"),
                        overrides=[*scene_args.get("overrides", []), *overrides])
     case = root / name
-    write_case(scene, case, library_path(report=lambda m: None))
-    with open(os.devnull, "w") as quiet:
-        try:
-            record = run_case(case, report=lambda m: None, progress_stream=quiet)
-        except RunFailed as failed:
-            record = failed.record
+    record = run_scene(scene, case)
     log = case / f"log.{files.case_application(case)}"
     steps = files.step_work(log)
     cost = files.solver_cost(log)

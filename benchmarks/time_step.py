@@ -20,16 +20,12 @@ made 2D (benchmarks/scenes/peer-2d.toml).
 from __future__ import annotations
 
 import argparse
-import os
 import tempfile
 from pathlib import Path
 
-from _common import append
+from _common import append, run_scene
 
-from foampile.case import write_case
-from foampile.openfoam.build import library_path
 from foampile.results import post_process
-from foampile.run import RunFailed, run_case
 from foampile.scene import load_scene, mesh_for
 
 SCENES = {"case-i": {"preset": "case-i"}, "case-ii": {"preset": "case-ii"},
@@ -51,12 +47,7 @@ def before(scene_args: dict, cell: float) -> list[str]:
 def run(root: Path, name: str, scene_args: dict, overrides: list[str]) -> dict:
     scene = load_scene(scene_args.get("path"), preset=scene_args.get("preset"), overrides=overrides)
     case = root / name
-    write_case(scene, case, library_path(report=lambda m: None))
-    with open(os.devnull, "w") as quiet:
-        try:
-            record = run_case(case, report=lambda m: None, progress_stream=quiet)
-        except RunFailed as failed:
-            record = failed.record
+    record = run_scene(scene, case)
     row = {"status": str(record.status), "steps": record.steps, "wall_s": round(record.wall_time_s, 2),
            "cells": record.cells, "time_to_rest_s": record.time_to_rest_s}
     if record.status.has_deposit:

@@ -44,7 +44,8 @@ def test_auto_values() -> None:
     assert resolved.runout_threshold == pytest.approx(0.001)
     # granularInterFoam's Courant number 0.5, to 4 digits
     assert resolved.max_courant == resolved.max_alpha_courant == 0.5
-    assert resolved.max_time_step == pytest.approx(0.5 * 0.005 / (0.5 * math.sqrt(9.81 * 0.1)), rel=1e-3)
+    dx = mesh_for(scene).smallest_spacing  # the preset's 4 mm, snapped to the pile's edges
+    assert resolved.max_time_step == pytest.approx(0.5 * dx / (0.5 * math.sqrt(9.81 * 0.1)), rel=1e-3)
     assert resolved.pressure_correctors == 2 and resolved.pressure_solver == "GAMG"
 
 
@@ -68,5 +69,5 @@ def test_first_step_is_viscously_safe_for_a_large_cap() -> None:
     first = resolve(load_scene(preset="case-i", overrides=capped)).initial_time_step
     assert first == pytest.approx(80 * 0.0025**2 / 100.0, rel=0.05)
     # With the paper's cap of 2 m^2/s the Courant guess is the smaller one, as before.
-    paper = resolve(load_scene(preset="case-i"))
+    paper = resolve(load_scene(preset="case-i", overrides=["numerics.cell_size=0.005"]))
     assert paper.initial_time_step == pytest.approx(0.05 * 0.005 / math.sqrt(9.81 * 0.1), rel=1e-2)  # 3 digits

@@ -35,7 +35,7 @@ def test_plane_is_the_default_and_needs_no_geometry_key() -> None:
         (["geometry.wall_friction=0.3"], "geometry.wall_friction applies to geometry.kind = slot only"),
         (["walls.side=no_slip"], "walls.side applies to geometry.kind = slot only"),
         ([*AXI, "walls.back=no_slip"], "an axisymmetric scene has no back wall (x = 0 is its axis)"),
-        (["geometry.kind=slot"], "geometry.slot_width = 0 m is out of range for a slot: allowed > 0 and < the domain's length (0.45 m)"),
+        (["geometry.kind=slot"], "geometry.slot_width = 0 m is out of range for a slot: allowed > 0 and < the domain's length (0.448 m)"),
         (["geometry.kind=slot", "geometry.slot_width=0.5"], "geometry.slot_width = 0.5 m is out of range for a slot"),
         (["geometry.kind=slot", "geometry.slot_width=-0.01"], "geometry.slot_width = -0.01 m is out of range: allowed >= 0 m"),
         ([*SLOT, "geometry.slot_cells=3"], "geometry.slot_cells = 3 is not allowed: give an even number"),
@@ -151,7 +151,7 @@ def test_case_json_of_a_case_from_before_the_kinds_reads() -> None:
 
 
 @pytest.mark.parametrize("preset, overrides, words", [
-    ("case-i", [], "0.45 x 0.115 m box, 90 x 23 = 2070 cells of 5 mm"),
+    ("case-i", [], "0.448 x 0.116 m box, 112 x 29 = 3248 cells of 4 mm"),
     ("lube2004-sand", [], "a 5 deg wedge of 0.306 m radius x 0.112 m (axisymmetric), 60 x 22 = 1320 cells of 5.11 mm"),
     ("mui-slot", ["geometry.slot_model=resolved"], "0.6 x 0.23 x 0.01 m box (half of a slot), 120 x 46 x 2 = 11040 cells of 5 mm"),
     ("mui-slot", ["geometry.slot_model=wall_friction"], "0.6 x 0.23 m box (slot, wall_friction), 120 x 46 = 5520 cells of 5 mm"),

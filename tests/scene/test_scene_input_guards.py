@@ -232,7 +232,7 @@ def test_a_profile_that_is_no_regular_file_of_some_size_is_one_line(tmp_path: Pa
 
 @pytest.mark.parametrize("override, start", [
     ("rest.check_from=100", "rest.check_from = 100 s must be before numerics.end_time = 1.5 s"),
-    ("numerics.end_time=1e-5", "numerics.end_time = 1e-05 s is shorter than the first time step (0.000252 s)"),
+    ("numerics.end_time=1e-5", "numerics.end_time = 1e-05 s is shorter than the first time step (0.000202 s)"),
     ("numerics.gravity_ramp=100", "numerics.gravity_ramp = 100 s must end before the rest is checked"),
     ("rest.speed=100", "rest.speed = 100 m/s is out of range for this pile: allowed < 0.248 m/s"),
     ("post.runout_threshold=1", "post.runout_threshold = 1 m is out of range for this pile: allowed < 0.05 m"),
