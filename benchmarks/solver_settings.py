@@ -27,7 +27,7 @@ VARIANTS: dict[str, list[str]] = {
     "defaults (granularInterFoam, Co 0.5, 2 correctors, U PBiCGStab+DILU, p_rgh GAMG, write 0.05 s)": [],
     "U smoothSolver symGaussSeidel": ["numerics.velocity_solver=smoothSolver"],
     "p_rgh PCG": ["numerics.pressure_solver=PCG"],
-    "3 pressure correctors": ["numerics.pressure_correctors=3"],
+    "6 pressure correctors": ["numerics.pressure_correctors=6"],
     "4 pressure correctors": ["numerics.pressure_correctors=4"],
     "Courant 0.25": ["numerics.max_courant=0.25", "numerics.max_alpha_courant=0.25"],
     "write every 0.01 s": ["numerics.write_interval=0.01"],

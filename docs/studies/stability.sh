@@ -23,7 +23,7 @@ for name in $names; do
             "MohrCoulombVonMises, 5 mm: beta x max Courant x pressure correctors" \
             --set rheology.regularisation=paper \
             --vary rheology.beta=0.0075,0.075,0.75 --vary numerics.max_courant=0.25,0.5,1,2 \
-            --vary 'numerics.pressure_correctors="auto",3' ;;
+            --vary 'numerics.pressure_correctors="auto",4' ;;
         alpha-cells) map "$name" numerics.max_courant rheology.alpha numerics.cell_size \
             "MohrCoulombVonMises: alpha x max Courant x cell size" \
             --set rheology.regularisation=paper \

@@ -159,6 +159,16 @@ def _check_solver(scene: Scene) -> None:
             f"numerics.outer_correctors = {numerics.outer_correctors} is allowed with numerics.solver = interFoam"
             " only (granularInterFoam: 1; its numerics.pressure_correctors each solve the momentum equation)"
         )
+    correctors = numerics.pressure_correctors
+    # Measured (docs/model.md, "The pressure-velocity coupling"): with the pressure extrapolated in
+    # time, 1, 3 and 5 correctors diverge within 0.07 s on Case I, while 2, 4, 6, 8 and 16 come to
+    # rest with the same deposit; a part of the corrector's error changes sign with each corrector,
+    # and after an odd count the extrapolation doubles it instead of cancelling it.
+    if numerics.solver == "granularInterFoam" and correctors != "auto" and int(correctors) % 2:
+        raise ConfigError(
+            f"numerics.pressure_correctors = {int(correctors)} is out of range for numerics.solver = granularInterFoam:"
+            " allowed an even count (2, 4, 6, ...; odd counts diverge) or \"auto\""
+        )
 
 
 # How far from their defaults the rest and runout thresholds may go before they stop meaning what

@@ -257,3 +257,30 @@ def test_a_rejected_profile_is_quoted_back_only_in_part(tmp_path: Path) -> None:
     message = one_line(error)
     quoted = message.split("; it has ", 1)[1]
     assert len(quoted) <= 60 and quoted.endswith("...") and "\x00" not in message
+
+
+# ---------------------------------------------------------------------------------------------
+# What granularInterFoam's coupling cannot do (issue 16): each refused in one line
+
+
+@pytest.mark.parametrize("override, start", [
+    ("numerics.momentum_predictor=false", "numerics.momentum_predictor = false is allowed with numerics.solver ="
+                                           " interFoam only"),
+    ("numerics.outer_correctors=2", "numerics.outer_correctors = 2 is allowed with numerics.solver = interFoam only"),
+    ("numerics.pressure_correctors=3", "numerics.pressure_correctors = 3 is out of range for numerics.solver ="
+                                        " granularInterFoam: allowed an even count"),
+    ("numerics.pressure_correctors=1", "numerics.pressure_correctors = 1 is out of range"),
+])
+def test_what_the_coupling_cannot_do_is_one_line(override: str, start: str) -> None:
+    with pytest.raises(ConfigError) as error:
+        load_scene(preset="case-i", overrides=[override])
+    assert one_line(error).startswith(start)
+
+
+@pytest.mark.parametrize("overrides", [
+    ["numerics.pressure_correctors=4"],
+    ["numerics.pressure_correctors=3", "numerics.solver=interFoam"],
+    ["numerics.momentum_predictor=false", "numerics.solver=interFoam"],
+])
+def test_what_the_coupling_can_do_passes(overrides: list[str]) -> None:
+    load_scene(preset="case-i", overrides=overrides)
