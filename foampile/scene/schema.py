@@ -232,7 +232,8 @@ class Numerics:
     outer_correctors: int = _f(1, "PIMPLE outer correctors per step (each re-evaluates the viscosity)", "", ge=1, le=100)
     pressure_correctors: int | str = _f(
         AUTO, 'pressure correctors per step (PIMPLE nCorrectors), or "auto" (granularInterFoam: 2, each a momentum'
-        " and a pressure solve; interFoam: 0.025 m / cell size, at least 5: a converged PISO loop)", "", ge=1, le=200,
+        " and a pressure solve, and an even count only; interFoam: 0.025 m / cell size, at least 5: a converged PISO"
+        " loop)", "", ge=1, le=200,
     )
     velocity_solver: VelocitySolver = _f(
         "PBiCGStab", "linear solver of the momentum equation: PBiCGStab (with DILU) or smoothSolver (symGaussSeidel)"
