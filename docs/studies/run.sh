@@ -20,7 +20,7 @@ for name in "${names[@]}"; do
     case "$name" in
         case-i-cells) study "$name" --preset case-i --cell-sizes 0.01,0.0067,0.005,0.004,0.0033,0.0025,0.002 ;;
         case-ii-cells) study "$name" --preset case-ii --cell-sizes 0.005,0.004,0.0033,0.0025,0.002,0.0017 ;;
-        case-i-courant) study "$name" --preset case-i --cell-sizes 0.005,0.0033 --max-courant 0.25,0.5,1,2 ;;
+        case-i-courant) study "$name" --preset case-i --cell-sizes 0.005,0.0033 --max-courant 0.25,0.5,1 ;;
         *) echo "unknown study $name" >&2; exit 2 ;;
     esac
 done

@@ -147,6 +147,9 @@ def _check_scene(scene: Scene) -> None:
     _check_solver(scene)
 
 
+MAX_GRANULAR_COURANT = 1.0
+
+
 def _check_solver(scene: Scene) -> None:
     numerics = scene.numerics
     if numerics.solver == "granularInterFoam" and not numerics.momentum_predictor:
@@ -159,6 +162,15 @@ def _check_solver(scene: Scene) -> None:
             f"numerics.outer_correctors = {numerics.outer_correctors} is allowed with numerics.solver = interFoam"
             " only (granularInterFoam: 1; its numerics.pressure_correctors each solve the momentum equation)"
         )
+    # Measured (docs/speed-accuracy.md, the stability maps): granularInterFoam comes to rest at
+    # Courant numbers up to 1 on every map, and diverges (or crashes) at 2 on every one of them.
+    for key in ("max_courant", "max_alpha_courant"):
+        courant = getattr(numerics, key)
+        if numerics.solver == "granularInterFoam" and courant != "auto" and float(courant) > MAX_GRANULAR_COURANT:
+            raise ConfigError(
+                f"numerics.{key} = {float(courant):g} is out of range for numerics.solver = granularInterFoam:"
+                f" allowed <= {MAX_GRANULAR_COURANT:g} (2 diverges) or \"auto\""
+            )
     correctors = numerics.pressure_correctors
     # Measured (docs/model.md, "The pressure-velocity coupling"): with the pressure extrapolated in
     # time, 1, 3 and 5 correctors diverge within 0.07 s on Case I, while 2, 4, 6, 8 and 16 come to

@@ -37,17 +37,20 @@ def provoke(tmp_path: Path, library: Path, *overrides: str) -> RunFailed:
 def test_volume_drift(tmp_path: Path, library: Path) -> None:
     # A tolerance of 1e-6, which the default run keeps (its error is some 3e-7), so that the drift shows
     # before the grain fraction leaves [0, 1] (that comes soon after, and is diverged).
-    failed = provoke(tmp_path, library, "numerics.cell_size=0.005", "numerics.max_courant=2",
-                     "numerics.max_alpha_courant=2", "numerics.volume_tolerance=1e-6")
+    # Stock interFoam with too few correctors for its Courant number (granularInterFoam refuses Courant
+    # numbers above 1, where it diverges): the detection is the runner's, whatever the solver.
+    failed = provoke(tmp_path, library, "numerics.solver=interFoam", "numerics.cell_size=0.005",
+                     "numerics.max_courant=2", "numerics.max_alpha_courant=2", "numerics.pressure_correctors=2",
+                     "numerics.volume_tolerance=1e-6")
     assert failed.record.status == "volume_drift", failed.record.reason
     assert failed.record.simulated_time_s < 0.5, "stopped early, not at the cap"
 
 
 def test_diverged(tmp_path: Path, library: Path) -> None:
-    # granularInterFoam at 4 times its Courant number (docs/studies/case-i-courant: diverged at 5 mm);
-    # the scene refuses the odd corrector counts that diverge sooner.
-    failed = provoke(tmp_path, library, "numerics.cell_size=0.005", "numerics.max_courant=2",
-                     "numerics.max_alpha_courant=2", "numerics.volume_tolerance=1")
+    # A single PISO corrector (granularInterFoam refuses the corrector counts and Courant numbers at
+    # which it diverges, so stock interFoam is made to).
+    failed = provoke(tmp_path, library, "numerics.solver=interFoam", "numerics.cell_size=0.005",
+                     "numerics.pressure_correctors=1", "numerics.volume_tolerance=1")
     assert failed.record.status == "diverged"
     assert failed.record.simulated_time_s < 1.0, "stopped when it diverged, not at the cap"
 

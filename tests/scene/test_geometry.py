@@ -58,7 +58,7 @@ def test_pressure_correctors_grow_like_one_over_dx_with_interfoam_only() -> None
     assert [resolved(c, "granularInterFoam").pressure_correctors for c in cells] == [2, 2, 2, 2]
     reference = resolved(0.005, "interFoam")
     assert (reference.max_courant, reference.max_alpha_courant, reference.pressure_solver) == (0.25, 0.25, "PCG")
-    assert resolve(load_scene(preset="case-i", overrides=["numerics.pressure_correctors=7"])).pressure_correctors == 7
+    assert resolve(load_scene(preset="case-i", overrides=["numerics.pressure_correctors=8"])).pressure_correctors == 8
 
 
 def test_first_step_is_viscously_safe_for_a_large_cap() -> None:

@@ -270,6 +270,9 @@ def test_a_rejected_profile_is_quoted_back_only_in_part(tmp_path: Path) -> None:
     ("numerics.pressure_correctors=3", "numerics.pressure_correctors = 3 is out of range for numerics.solver ="
                                         " granularInterFoam: allowed an even count"),
     ("numerics.pressure_correctors=1", "numerics.pressure_correctors = 1 is out of range"),
+    ("numerics.max_courant=2", "numerics.max_courant = 2 is out of range for numerics.solver = granularInterFoam:"
+                                " allowed <= 1"),
+    ("numerics.max_alpha_courant=1.5", "numerics.max_alpha_courant = 1.5 is out of range"),
 ])
 def test_what_the_coupling_cannot_do_is_one_line(override: str, start: str) -> None:
     with pytest.raises(ConfigError) as error:
@@ -281,6 +284,8 @@ def test_what_the_coupling_cannot_do_is_one_line(override: str, start: str) -> N
     ["numerics.pressure_correctors=4"],
     ["numerics.pressure_correctors=3", "numerics.solver=interFoam"],
     ["numerics.momentum_predictor=false", "numerics.solver=interFoam"],
+    ["numerics.max_courant=1", "numerics.max_alpha_courant=1"],
+    ["numerics.max_courant=2", "numerics.solver=interFoam"],
 ])
 def test_what_the_coupling_can_do_passes(overrides: list[str]) -> None:
     load_scene(preset="case-i", overrides=overrides)
