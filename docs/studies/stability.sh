@@ -20,7 +20,7 @@ names="${*:-beta-courant alpha-cells mui-cap-courant}"
 for name in $names; do
     case "$name" in
         beta-courant) map "$name" numerics.max_courant rheology.beta numerics.pressure_correctors \
-            "MohrCoulombVonMises, 5 mm: beta x max Courant x pressure correctors" \
+            "MohrCoulombVonMises, 4 mm: beta x max Courant x pressure correctors" \
             --set rheology.regularisation=paper \
             --vary rheology.beta=0.0075,0.075,0.75 --vary numerics.max_courant=0.25,0.5,1,2 \
             --vary 'numerics.pressure_correctors="auto",4' ;;
