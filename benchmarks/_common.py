@@ -18,6 +18,7 @@ from foampile.case import write_case
 from foampile.openfoam.build import library_path
 from foampile.openfoam.files import set_entries
 from foampile.openfoam.tools import run_tool
+from foampile.results import post_process
 from foampile.run import RunFailed, RunRecord, run_case
 from foampile.scene import Scene, load_scene
 
@@ -38,6 +39,16 @@ def run_scene(scene: Scene, case: Path) -> RunRecord:
             return run_case(case, report=lambda m: None, progress_stream=quiet)
         except RunFailed as failed:
             return failed.record
+
+
+def deposit_row(record: RunRecord, case: Path) -> dict:
+    """The deposit of a run that left one (at rest, or creeping at the cap), post-processed: runout,
+    final height and the last peak grain speed; nothing for a run that failed before."""
+    if not record.status.has_deposit:
+        return {}
+    summary = post_process(case, report=lambda m: None)
+    return {"runout_m": round(summary.runout_m, 5), "final_height_m": round(summary.final_height_m, 5),
+            "final_peak_speed_m_per_s": summary.final_peak_speed_m_per_s}
 
 
 def foam(case: Path, *args: str, log: str | None = None) -> float:

@@ -27,10 +27,9 @@ import statistics
 import tempfile
 from pathlib import Path
 
-from _common import append, run_scene
+from _common import append, deposit_row, run_scene
 
 from foampile.openfoam import files
-from foampile.results import post_process
 from foampile.scene import load_scene
 
 PEER = Path(__file__).resolve().parent / "scenes" / "peer-2d.toml"
@@ -67,10 +66,7 @@ def run(root: Path, name: str, scene_args: dict, overrides: list[str]) -> dict:
     total = sum(profile.values())
     if total > 0:
         row.update({f"{section}_share": round(seconds / total, 3) for section, seconds in profile.items()})
-    if record.status.has_deposit:
-        summary = post_process(case, report=lambda m: None)
-        row.update(runout_m=round(summary.runout_m, 5), final_height_m=round(summary.final_height_m, 5),
-                   final_peak_speed_m_per_s=summary.final_peak_speed_m_per_s)
+    row.update(deposit_row(record, case))
     return row
 
 

@@ -23,9 +23,8 @@ import argparse
 import tempfile
 from pathlib import Path
 
-from _common import append, run_scene
+from _common import append, deposit_row, run_scene
 
-from foampile.results import post_process
 from foampile.scene import load_scene, mesh_for
 
 SCENES = {"case-i": {"preset": "case-i"}, "case-ii": {"preset": "case-ii"},
@@ -50,10 +49,7 @@ def run(root: Path, name: str, scene_args: dict, overrides: list[str]) -> dict:
     record = run_scene(scene, case)
     row = {"status": str(record.status), "steps": record.steps, "wall_s": round(record.wall_time_s, 2),
            "cells": record.cells, "time_to_rest_s": record.time_to_rest_s}
-    if record.status.has_deposit:
-        summary = post_process(case, report=lambda m: None)
-        row.update(runout_m=round(summary.runout_m, 5), final_height_m=round(summary.final_height_m, 5),
-                   final_peak_speed_m_per_s=summary.final_peak_speed_m_per_s)
+    row.update(deposit_row(record, case))
     return row
 
 

@@ -23,18 +23,15 @@ import pytest
 from foampile.case import write_case
 from foampile.openfoam import files
 from foampile.openfoam.tools import tool_env
-from foampile.results import post_process
-from foampile.run import run_case
 from foampile.scene import load_scene
+from support.runs import run_preset
 
 pytestmark = pytest.mark.openfoam
 
 
 def run(root: Path, library: Path, name: str, *overrides: str):
-    case = root / name
-    write_case(load_scene(preset="case-i", overrides=list(overrides)), case, library)
-    run_case(case, report=lambda m: None)
-    return case, post_process(case, report=lambda m: None)
+    case, _, summary = run_preset(root, library, name, *overrides)
+    return case, summary
 
 
 @pytest.fixture(scope="module")

@@ -13,19 +13,14 @@ from pathlib import Path
 
 import pytest
 
-from foampile.case import write_case
-from foampile.results import post_process
-from foampile.run import run_case
-from foampile.scene import load_scene
+from support.runs import run_preset
 
 pytestmark = pytest.mark.openfoam
 
 
 def run(root: Path, library: Path, name: str, *overrides: str):
-    case = root / name
-    write_case(load_scene(preset="case-i", overrides=list(overrides)), case, library)
-    record = run_case(case, report=lambda m: None)
-    return record, post_process(case, report=lambda m: None)
+    _, record, summary = run_preset(root, library, name, *overrides)
+    return record, summary
 
 
 @pytest.fixture(scope="module")
