@@ -409,7 +409,8 @@ def _check_headers() -> Check:
 
 def _check_native() -> list[Check]:
     try:
-        built = [(t.make.target, build.native_dir() / t.make.file_name) for t in build.targets()]
+        folder = build.native_dir()
+        built = [(t.make.target, folder / t.make.file_name) for t in build.targets()]
     except (FileNotFoundError, FoampileError) as error:
         return [Check("viscosity library", False, f"C++ sources unusable: {error}", "reinstall foampile")]
     checks = []

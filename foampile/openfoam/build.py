@@ -364,9 +364,10 @@ def build_native(source_dir: Path, headers: Path, dest: Path, log_path: Path, re
     tmp = Path(tempfile.mkdtemp(prefix=f".build-{dest.name}-", dir=lib_root))
     try:
         plans = []
-        for i, target in enumerate(targets(source_dir)):
+        all_targets = targets(source_dir)
+        for i, target in enumerate(all_targets):
             # Each target's headers only: the library's folder holds the solver's below it.
-            nested = [t.directory for t in targets(source_dir) if t.directory != target.directory]
+            nested = [t.directory for t in all_targets if t.directory != target.directory]
             lninclude = make_lninclude(target.directory, tmp / f"lnInclude-{i}", skip=nested)
             plans.append(plan_build(target.directory, headers, lninclude))
         stage = tmp / dest.name
