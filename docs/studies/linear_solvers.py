@@ -4,9 +4,9 @@
     PYTHONPATH=. .venv/bin/python docs/studies/linear_solvers.py scenes [INDEXES]
 
 ``table``: one scene to rest with each variant of the p_rgh and U solvers (VARIANTS: GAMG's smoother
-and coarsest level, PCG, the last solve's tolerance; GAMG for the momentum equation), edited into the
-rendered case's fvSolution (NAMES: a semicolon-separated choice of VARIANTS' names); prints
-each run's status, solver CPU, us per cell-step, iterations and deposit. ``scenes``: the last pressure
+and coarsest level, PCG, the last solve's tolerance; GAMG for the momentum equation, or as the
+preconditioner of its PBiCGStab), edited into the rendered case's fvSolution (NAMES: a
+semicolon-separated choice of VARIANTS' names); prints each run's status, solver CPU, us per cell-step, iterations and deposit. ``scenes``: the last pressure
 solve's relative tolerance (0, the default, against 0.01 and 0.02) on the scenes of SCENES, with the
 deposit's and the CPU's change. Nothing is written but what is printed.
 """
@@ -31,8 +31,17 @@ from foampile.scene import load_scene  # noqa: E402
 
 P, FINAL = ("solvers", "p_rgh"), ("solvers", "p_rghFinal")
 U, U_FINAL = ("solvers", '"U.*"'), ("solvers", "UFinal")
+
+
+def gamg_preconditioner(**settings: object) -> dict:
+    """PBiCGStab's preconditioner for U and UFinal: GAMG (as numerics.velocity_preconditioner = GAMG
+    renders it: one V-cycle, GaussSeidel) with ``settings`` over it."""
+    given = {"preconditioner": "GAMG", "smoother": "GaussSeidel", "nVcycles": 1, **settings}
+    return {(*name, "preconditioner"): given for name in (U, U_FINAL)}
+
+
 VARIANTS: dict[str, dict] = {
-    "GAMG, GaussSeidel (default)": {},
+    "defaults (p_rgh GAMG with GaussSeidel, U PBiCGStab with DILU)": {},
     "GAMG, DIC smoother": {(*P, "smoother"): "DIC"},
     "GAMG, DICGaussSeidel": {(*P, "smoother"): "DICGaussSeidel"},
     "GAMG, nCellsInCoarsestLevel 100": {(*P, "nCellsInCoarsestLevel"): 100},
@@ -41,6 +50,26 @@ VARIANTS: dict[str, dict] = {
     "last solve to relTol 0.01": {(*FINAL, "relTol"): 0.01},
     "U: GAMG, GaussSeidel": {(*U, "solver"): "GAMG", (*U, "smoother"): "GaussSeidel",
                              (*U_FINAL, "solver"): "GAMG", (*U_FINAL, "smoother"): "GaussSeidel"},
+    # OpenFOAM keeps one GAMG agglomeration per mesh, made by the first GAMG solve of a run (the
+    # momentum equation's, when U takes GAMG) and reused by every later one, p_rgh's included.
+    "U: GAMG, algebraicPair": {(*U, "solver"): "GAMG", (*U, "smoother"): "GaussSeidel",
+                               (*U, "agglomerator"): "algebraicPair",
+                               (*U_FINAL, "solver"): "GAMG", (*U_FINAL, "smoother"): "GaussSeidel",
+                               (*U_FINAL, "agglomerator"): "algebraicPair"},
+    "p: algebraicPair": {(*P, "agglomerator"): "algebraicPair"},
+    "U: PBiCGStab, GAMG preconditioner": gamg_preconditioner(),
+    "U: PBiCGStab, GAMG preconditioner, DILU smoother": gamg_preconditioner(smoother="DILU"),
+    "U: PBiCGStab, GAMG preconditioner, symGaussSeidel": gamg_preconditioner(smoother="symGaussSeidel"),
+    "U: PBiCGStab, GAMG preconditioner, two V-cycles": gamg_preconditioner(nVcycles=2),
+    "U: PBiCGStab, GAMG preconditioner, one sweep": gamg_preconditioner(nPostSweeps=1, nFinestSweeps=1),
+    "U: PBiCGStab, GAMG preconditioner, mergeLevels 2": gamg_preconditioner(mergeLevels=2),
+    "U: PBiCGStab, GAMG preconditioner, DILU smoother, one sweep": gamg_preconditioner(
+        smoother="DILU", nPostSweeps=1, nFinestSweeps=1),
+    "U: PBiCGStab, GAMG algebraicPair preconditioner": gamg_preconditioner(agglomerator="algebraicPair"),
+    # The grain fraction's bound at 1.25 mm (docs/model.md): GAMG's answers with the last pressure
+    # solve ten times tighter.
+    "U: PBiCGStab, GAMG preconditioner, last pressure solve to 1e-8": {
+        (*FINAL, "tolerance"): 1e-8, **gamg_preconditioner()},
 }
 PEER = ROOT / "benchmarks" / "scenes" / "peer-2d.toml"
 SCENES = [
@@ -62,7 +91,8 @@ def measure(case: Path, scene, fv_solution: dict) -> dict:
     iterations = files.solver_iterations(log)
     steps = files.step_work(log)[1:-1]
     momentum = sum(sum(s.solves.get("Ux", [])) + sum(s.solves.get("Uy", [])) for s in steps) / max(1, len(steps))
-    return {"status": str(record.status), "steps": record.steps, "cpu_s": round(cost.cpu_time_s, 2),
+    return {"status": str(record.status), "steps": record.steps, "rest_s": record.time_to_rest_s,
+            "end_s": round(record.simulated_time_s, 3), "cpu_s": round(cost.cpu_time_s, 2),
             "us_per_cell_step": round(1e6 * cost.cpu_time_s / max(1, cost.steps) / record.cells, 2),
             "p_rgh_iterations": round(iterations.get("p_rgh", 0.0), 1),
             "momentum_iterations_per_step": round(momentum, 1), **deposit_row(record, case)}

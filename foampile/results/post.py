@@ -88,7 +88,7 @@ def check_fields(case_dir: Path, time_name: str, fields: dict[str, np.ndarray]) 
         raise FoampileError(
             f"{where / ALPHA_FIELD}: the grain fraction spans {alpha.min():.4g} to {alpha.max():.4g},"
             f" outside [0, 1] by more than {ALPHA_TOLERANCE:g}: the file was altered, or the run lost"
-            ' boundedness (too few pressure correctors for its step: docs/model.md, "The time step")'
+            ' boundedness (docs/model.md, "The grain fraction\'s bound")'
         )
 
 

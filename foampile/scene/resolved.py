@@ -25,8 +25,9 @@ from .validation import finite_number, scene_from_dict, scene_to_dict
 # detector, the front, the free surface and the dead zone all use it.
 BULK_ALPHA = 0.5
 # How far the grain fraction may leave [0, 1]: MULES keeps it within a few 1e-6 (measured on Case I
-# and II: -8e-8 to 1 + 2.3e-6); beyond this the run has lost boundedness, which the run stops on
-# (at the step) and post refuses (in a written field).
+# and II: -8e-8 to 1 + 2.3e-6), 1 + 6.2e-4 on Case I at 1.25 mm, where the last pressure solve's
+# tolerance sets it (docs/model.md, "The grain fraction's bound"); beyond this the run has lost
+# boundedness, which the run stops on (at the step) and post refuses (in a written field).
 ALPHA_TOLERANCE = 1e-3
 
 # The grains are so viscous that at Courant-limited steps their viscous number nu dt / dx^2 is in
@@ -67,6 +68,14 @@ DEFAULT_ALPHA_CORRECTORS = {"interFoam": 2, "granularInterFoam": 1}
 # both saved 19-30 % but moved Case II's height by -1.5 % (docs/speed-accuracy.md, "Inside a step").
 DEFAULT_VELOCITY_TOLERANCE = {"interFoam": 0.0, "granularInterFoam": 0.01}
 DEFAULT_FINAL_VELOCITY_TOLERANCE = {"interFoam": 0.0, "granularInterFoam": 0.01}
+# PBiCGStab's preconditioner for the momentum equation: DILU, whose iterations double per halving
+# of the cells with the viscous number nu dt/dx^2 (Case I, shipped law: 14 / 27 / 47 / 99 a step
+# at 10 / 5 / 2.5 / 1.25 mm). GAMG (one V-cycle per application) keeps them near flat (8.3 / 11.1 /
+# 13.7 / 20), but an iteration costs some four DILU ones: the same CPU per step at 5 and 2.5 mm,
+# a quarter less in the momentum solve at 1.25 mm, 1.35x the CPU on Case II at 2.5 mm; and at
+# 1.25 mm its small differences in the flux took the grain fraction past 1 + 1e-3, where the last
+# pressure solve's tolerance of 1e-7 leaves DILU's at 1 + 6e-4 (docs/speed-accuracy.md, "Inside a step").
+DEFAULT_VELOCITY_PRECONDITIONER = {"interFoam": "DILU", "granularInterFoam": "DILU"}
 # The Courant numbers set the step. Once the grains are slow (the end of the collapse, a pile at
 # rest) they would let it grow without bound, and the viscous number with it, beyond what the
 # pressure correctors converge; so the step is also kept to the Courant number's at half the
@@ -148,6 +157,8 @@ class ResolvedScene:
     velocity_tolerance: float = 0.01
     # The last corrector's (None: velocity_tolerance's, as cases recorded before it were run with).
     final_velocity_tolerance: float | None = None
+    # PBiCGStab's preconditioner for the momentum equation (DILU: cases recorded before it was chosen).
+    velocity_preconditioner: str = "DILU"
     # rest.stop = "steady": the run ends once the grains' kinetic energy changed by less than
     # steady_tolerance (relative) over steady_time, sqrt(H/g) (None: it ends at rest).
     steady_time: float | None = None
@@ -269,6 +280,11 @@ def resolve(scene: Scene) -> ResolvedScene:
         velocity_tolerance=pick(numerics.velocity_tolerance, DEFAULT_VELOCITY_TOLERANCE[numerics.solver]),
         final_velocity_tolerance=pick(
             numerics.final_velocity_tolerance, DEFAULT_FINAL_VELOCITY_TOLERANCE[numerics.solver]
+        ),
+        velocity_preconditioner=(
+            DEFAULT_VELOCITY_PRECONDITIONER[numerics.solver]
+            if numerics.velocity_preconditioner == AUTO
+            else numerics.velocity_preconditioner
         ),
         steady_time=time_scale(pile) if scene.rest.stop == "steady" else None,
         steady_tolerance=scene.rest.steady_tolerance if scene.rest.stop == "steady" else None,

@@ -287,6 +287,7 @@ GRANULAR = "granularInterFoam"
 GRANULAR_COURANT = {GRANULAR: {"le": 1.0}}
 StopAt = Literal["rest", "end_time"]
 VelocitySolver = Literal["PBiCGStab", "smoothSolver"]
+VelocityPreconditioner = Literal["auto", "DILU", "GAMG"]
 PressureSolver = Literal["auto", "PCG", "GAMG"]
 
 
@@ -403,7 +404,15 @@ class Numerics:
         0.05, "relative tolerance of the pressure solves before the last of a step (the last: 0)", "", ge=0, lt=1
     )
     velocity_solver: VelocitySolver = _f(
-        "PBiCGStab", "linear solver of the momentum equation: PBiCGStab (with DILU) or smoothSolver (symGaussSeidel)"
+        "PBiCGStab",
+        "linear solver of the momentum equation: PBiCGStab (preconditioned as velocity_preconditioner says)"
+        " or smoothSolver (symGaussSeidel)",
+    )
+    velocity_preconditioner: VelocityPreconditioner = _f(
+        AUTO,
+        "PBiCGStab's preconditioner for the momentum equation: DILU, GAMG (one V-cycle), or"
+        ' "auto" (DILU: with GAMG the iterations stay near flat as the mesh is refined, but cost more;'
+        " docs/speed-accuracy.md)",
     )
     pressure_solver: PressureSolver = _f(
         AUTO,

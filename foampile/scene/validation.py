@@ -250,6 +250,12 @@ def _check_solver(scene: Scene) -> None:
                     f"{key} = {float(value):g}{unit} is out of range for numerics.solver = {solver}:"
                     f" allowed {allowed}{unit}" + (' or "auto"' if f.default == AUTO else "")
                 )
+    if numerics.velocity_solver != "PBiCGStab" and numerics.velocity_preconditioner not in (AUTO, "DILU"):
+        raise ConfigError(
+            f"numerics.velocity_preconditioner = {_shown(numerics.velocity_preconditioner)} preconditions"
+            f" PBiCGStab: numerics.velocity_solver = {_shown(numerics.velocity_solver)} takes none"
+            ' (allowed: "auto" or "DILU", or numerics.velocity_solver = "PBiCGStab")'
+        )
     if solver == GRANULAR and not numerics.momentum_predictor:
         raise ConfigError(
             "numerics.momentum_predictor = false is allowed with numerics.solver = interFoam only:"

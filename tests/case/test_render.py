@@ -10,7 +10,7 @@ import pytest
 from foampile.case import read_case, render_case, write_case
 from foampile.errors import FoampileError
 from support.foam import parse_dictionary_text
-from foampile.scene import load_scene, mesh_for, resolve
+from foampile.scene import ResolvedScene, load_scene, mesh_for, resolve
 
 LIBRARY = Path("/cache/lib/libfoampile.so")
 
@@ -84,6 +84,34 @@ def test_walls_follow_the_scene() -> None:
     open_top = render_case(resolve(load_scene(preset="case-i")), LIBRARY)
     assert "totalPressure" in open_top["0/p_rgh"]
     assert "pRefPoint" not in open_top["system/fvSolution"]
+
+
+@pytest.mark.parametrize(
+    ("overrides", "preconditioner"),
+    [
+        ([], "DILU"),
+        (["numerics.solver=interFoam"], "DILU"),
+        (["numerics.velocity_preconditioner=GAMG"], "GAMG"),
+        (["numerics.solver=interFoam", "numerics.velocity_preconditioner=GAMG"], "GAMG"),
+    ],
+)
+def test_the_momentum_solve_is_preconditioned_as_resolved(overrides: list[str], preconditioner: str) -> None:
+    resolved = resolve(load_scene(preset="case-i", overrides=overrides))
+    assert resolved.velocity_preconditioner == preconditioner
+    solvers = parse_dictionary_text(render_case(resolved, LIBRARY)["system/fvSolution"])["solvers"]
+    for name in ("Ux", "UFinal"):  # Ux: the first correctors', by the regular expression "U.*"
+        assert solvers[name]["solver"] == "PBiCGStab"
+        given = solvers[name]["preconditioner"]
+        if preconditioner == "GAMG":  # a sub-dictionary: one V-cycle per Krylov iteration
+            assert (given["preconditioner"], int(given["nVcycles"])) == ("GAMG", 1)
+        else:
+            assert given == "DILU"
+
+
+def test_a_case_recorded_before_the_preconditioner_was_chosen_reads_as_dilu() -> None:
+    recorded = resolve(load_scene(preset="case-i")).to_json()
+    del recorded["velocity_preconditioner"]
+    assert ResolvedScene.from_json(recorded).velocity_preconditioner == "DILU"
 
 
 def test_write_case_refuses_to_overwrite(tmp_path: Path) -> None:

@@ -81,6 +81,34 @@ def test_the_profile_says_where_a_step_goes(runs: dict) -> None:
     assert 0.5 * cpu < total <= 1.05 * cpu
 
 
+def momentum_iterations_per_step(case: Path) -> float:
+    """The Ux and Uy iterations of a step, summed, over the steps of a log (the first, which starts
+    from rest, and the last, cut short where the run stopped, aside)."""
+    steps = files.step_work(case / "log.granularInterFoam")[1:-1]
+    return sum(sum(step.solves["Ux"]) + sum(step.solves["Uy"]) for step in steps) / len(steps)
+
+
+@pytest.mark.parametrize(("preconditioner", "growth"), [("GAMG", (1.0, 1.4)), ("DILU", (1.7, 2.1))])
+def test_the_momentum_solve_iterations_per_halving(
+    tmp_path: Path, library: Path, preconditioner: str, growth: tuple[float, float]
+) -> None:
+    """Issue 24, goal 2: the momentum solve's iterations against the viscous number D = nu dt/dx^2,
+    which doubles per halving at a fixed Courant number. The shipped law (cap 1000 m^2/s), Case I:
+    PBiCGStab with DILU (the default) took 14.0 and 26.7 iterations a step at 10 and 5 mm (1.9x;
+    46.6 and 98.5 at 2.5 and 1.25 mm), with GAMG as its preconditioner 8.3 and 11.1 (1.34x; 13.7
+    and 20 at 2.5 and 1.25 mm). The bounds pin the default's growth and the option's slower one
+    (docs/speed-accuracy.md, "Inside a step")."""
+    coarse, fine = (
+        momentum_iterations_per_step(run_preset(
+            tmp_path, library, f"{preconditioner}-{name}", f"numerics.cell_size={size}",
+            f"numerics.velocity_preconditioner={preconditioner}",
+        )[0])
+        for name, size in (("10mm", 0.01), ("5mm", 0.005))
+    )
+    low, high = growth
+    assert low * coarse <= fine <= high * coarse, (coarse, fine)
+
+
 def test_each_corrector_solves_the_momentum_equation_to_its_own_tolerance(tmp_path: Path, library: Path) -> None:
     """Issue 24: the correctors before the last solve the momentum equation to
     numerics.velocity_tolerance, the last to final_velocity_tolerance (U and UFinal in fvSolution);

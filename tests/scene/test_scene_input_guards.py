@@ -278,6 +278,10 @@ def test_a_rejected_profile_is_quoted_back_only_in_part(tmp_path: Path) -> None:
                                                                " not use it"),
     ("numerics.solver=interFoam numerics.courant_cells=all", "numerics.courant_cells = 'all' is a setting of"
                                                               " numerics.solver = granularInterFoam"),
+    # A preconditioner is PBiCGStab's: smoothSolver would ignore it, so it is refused.
+    ("numerics.velocity_solver=smoothSolver numerics.velocity_preconditioner=GAMG",
+     "numerics.velocity_preconditioner = 'GAMG' preconditions PBiCGStab: numerics.velocity_solver = 'smoothSolver'"
+     " takes none"),
 ])
 def test_what_the_coupling_cannot_do_is_one_line(override: str, start: str) -> None:
     with pytest.raises(ConfigError) as error:
@@ -296,6 +300,8 @@ def test_what_the_coupling_cannot_do_is_one_line(override: str, start: str) -> N
     ["numerics.momentum_predictor=false", "numerics.solver=interFoam"],
     ["numerics.max_courant=1", "numerics.max_alpha_courant=1"],
     ["numerics.max_courant=2", "numerics.solver=interFoam"],
+    ["numerics.velocity_solver=smoothSolver", "numerics.velocity_preconditioner=DILU"],
+    ["numerics.velocity_preconditioner=GAMG", "numerics.solver=interFoam"],
 ])
 def test_what_the_coupling_can_do_passes(overrides: list[str]) -> None:
     load_scene(preset="case-i", overrides=overrides)
