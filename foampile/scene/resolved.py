@@ -71,11 +71,16 @@ DEFAULT_FINAL_VELOCITY_TOLERANCE = {"interFoam": 0.0, "granularInterFoam": 0.01}
 # PBiCGStab's preconditioner for the momentum equation: DILU, whose iterations double per halving
 # of the cells with the viscous number nu dt/dx^2 (Case I, shipped law: 14 / 27 / 47 / 99 a step
 # at 10 / 5 / 2.5 / 1.25 mm). GAMG (one V-cycle per application) keeps them near flat (8.3 / 11.1 /
-# 13.7 / 20), but an iteration costs some four DILU ones: the same CPU per step at 5 and 2.5 mm,
-# a quarter less in the momentum solve at 1.25 mm, 1.35x the CPU on Case II at 2.5 mm; and at
-# 1.25 mm its small differences in the flux took the grain fraction past 1 + 1e-3, where the last
-# pressure solve's tolerance of 1e-7 leaves DILU's at 1 + 6e-4 (docs/speed-accuracy.md, "Inside a step").
+# 13.7 / 18.5), but an iteration costs some four DILU ones: the same CPU per step at 5 and 2.5 mm,
+# 1.35x on Case II at 2.5 mm, 0.87x on Case I at 1.25 mm (with the last pressure solve at 1e-8,
+# below): it pays on the finest mesh measured only (docs/speed-accuracy.md, "Inside a step").
 DEFAULT_VELOCITY_PRECONDITIONER = {"interFoam": "DILU", "granularInterFoam": "DILU"}
+# The last pressure solve's absolute tolerance, by the momentum solve's preconditioner: the flux it
+# leaves diverges by about its tolerance, which takes the grain fraction above 1 where the flux
+# converges on full cells (docs/model.md, "The grain fraction's bound"). 1e-7 holds from 10 to 1 mm
+# with DILU (Case I: 1 + 6.2e-4 at 1.25 mm, 1 + 1.0e-4 at 1 mm); GAMG's answers took 1.25 mm to 1 + 1e-3
+# there, 1e-8 to 1 + 9e-5 for 4 more pressure iterations in the last solve (3 % of the CPU at 2.5 mm).
+DEFAULT_FINAL_PRESSURE_TOLERANCE = {"DILU": 1e-7, "GAMG": 1e-8}
 # The Courant numbers set the step. Once the grains are slow (the end of the collapse, a pile at
 # rest) they would let it grow without bound, and the viscous number with it, beyond what the
 # pressure correctors converge; so the step is also kept to the Courant number's at half the
@@ -159,6 +164,8 @@ class ResolvedScene:
     final_velocity_tolerance: float | None = None
     # PBiCGStab's preconditioner for the momentum equation (DILU: cases recorded before it was chosen).
     velocity_preconditioner: str = "DILU"
+    # The last pressure solve's absolute tolerance ("auto" resolved; cases recorded before it had 1e-7).
+    final_pressure_tolerance: float = 1e-7
     # rest.stop = "steady": the run ends once the grains' kinetic energy changed by less than
     # steady_tolerance (relative) over steady_time, sqrt(H/g) (None: it ends at rest).
     steady_time: float | None = None
@@ -221,6 +228,11 @@ def resolve(scene: Scene) -> ResolvedScene:
 
     numerics = scene.numerics
     max_courant = pick(numerics.max_courant, DEFAULT_COURANT[numerics.solver])
+    preconditioner = (
+        DEFAULT_VELOCITY_PRECONDITIONER[numerics.solver]
+        if numerics.velocity_preconditioner == AUTO
+        else numerics.velocity_preconditioner
+    )
     max_alpha_courant = pick(numerics.max_alpha_courant, max_courant)
     # The steps are set to a few digits, as a person writes a step: the solver gets these values,
     # and case.json records them as it gets them (the first step too: derived.first_time_step).
@@ -281,10 +293,9 @@ def resolve(scene: Scene) -> ResolvedScene:
         final_velocity_tolerance=pick(
             numerics.final_velocity_tolerance, DEFAULT_FINAL_VELOCITY_TOLERANCE[numerics.solver]
         ),
-        velocity_preconditioner=(
-            DEFAULT_VELOCITY_PRECONDITIONER[numerics.solver]
-            if numerics.velocity_preconditioner == AUTO
-            else numerics.velocity_preconditioner
+        velocity_preconditioner=preconditioner,
+        final_pressure_tolerance=pick(
+            numerics.final_pressure_tolerance, DEFAULT_FINAL_PRESSURE_TOLERANCE[preconditioner]
         ),
         steady_time=time_scale(pile) if scene.rest.stop == "steady" else None,
         steady_tolerance=scene.rest.steady_tolerance if scene.rest.stop == "steady" else None,

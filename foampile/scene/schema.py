@@ -403,6 +403,15 @@ class Numerics:
     pressure_tolerance: float = _f(
         0.05, "relative tolerance of the pressure solves before the last of a step (the last: 0)", "", ge=0, lt=1
     )
+    final_pressure_tolerance: float | str = _f(
+        AUTO,
+        'absolute tolerance of the last pressure solve of a step, or "auto" (1e-7; 1e-8 with'
+        " velocity_preconditioner GAMG: the flux it leaves unbounds the grain fraction on fine meshes,"
+        ' docs/model.md, "The grain fraction\'s bound")',
+        "",
+        gt=0,
+        le=1e-5,
+    )
     velocity_solver: VelocitySolver = _f(
         "PBiCGStab",
         "linear solver of the momentum equation: PBiCGStab (preconditioned as velocity_preconditioner says)"

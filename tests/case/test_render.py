@@ -108,10 +108,28 @@ def test_the_momentum_solve_is_preconditioned_as_resolved(overrides: list[str], 
             assert given == "DILU"
 
 
+@pytest.mark.parametrize(
+    ("overrides", "tolerance"),
+    [
+        ([], 1e-7),
+        (["numerics.velocity_preconditioner=GAMG"], 1e-8),
+        (["numerics.velocity_preconditioner=GAMG", "numerics.final_pressure_tolerance=1e-9"], 1e-9),
+    ],
+)
+def test_the_last_pressure_solve_tolerance_follows_the_preconditioner(overrides: list[str], tolerance: float) -> None:
+    """docs/model.md, "The grain fraction's bound": GAMG's momentum answers need the last pressure
+    solve ten times tighter on a fine mesh; the other pressure solves keep 1e-7 and their relTol."""
+    resolved = resolve(load_scene(preset="case-i", overrides=overrides))
+    solvers = parse_dictionary_text(render_case(resolved, LIBRARY)["system/fvSolution"])["solvers"]
+    assert float(solvers["p_rghFinal"]["tolerance"]) == resolved.final_pressure_tolerance == tolerance
+    assert float(solvers["p_rgh"]["tolerance"]) == 1e-7 and float(solvers["p_rghFinal"]["relTol"]) == 0
+
+
 def test_a_case_recorded_before_the_preconditioner_was_chosen_reads_as_dilu() -> None:
     recorded = resolve(load_scene(preset="case-i")).to_json()
-    del recorded["velocity_preconditioner"]
-    assert ResolvedScene.from_json(recorded).velocity_preconditioner == "DILU"
+    del recorded["velocity_preconditioner"], recorded["final_pressure_tolerance"]
+    old = ResolvedScene.from_json(recorded)
+    assert (old.velocity_preconditioner, old.final_pressure_tolerance) == ("DILU", 1e-7)
 
 
 def test_write_case_refuses_to_overwrite(tmp_path: Path) -> None:
