@@ -56,6 +56,12 @@ STIFF_PRESSURE_CORRECTORS = 4
 # granularInterFoam's over the grains only (the air squirting ahead of the front does not set the
 # step), at 0.5.
 DEFAULT_COURANT = {"interFoam": 0.25, "granularInterFoam": 0.5}
+# mu(I) with granularInterFoam: the law's viscosity follows the strain rate and the pressure of the
+# step before, and at 0.5 halving the step still moved Case I's runout by -1.2 % (5 mm) and the peer
+# scene's height by +1.2 %; at 0.25 halving it moves every deposit by under 1 % (Case I -0.2 %,
+# Case II's height -0.5 %, the peer scene +0.9 %), for 1.4-1.5x the CPU (docs/model.md, "The time
+# step and the law").
+MU_I_COURANT = 0.25
 DEFAULT_PRESSURE_SOLVER = {"interFoam": "PCG", "granularInterFoam": "GAMG"}
 # One MULES correction with granularInterFoam: with the step set over the grains a second changed
 # the deposit by 0.1 % and cost a third of the phase fraction's time (docs/speed-accuracy.md).
@@ -227,7 +233,7 @@ def resolve(scene: Scene) -> ResolvedScene:
         return auto if value == AUTO else float(value)
 
     numerics = scene.numerics
-    max_courant = pick(numerics.max_courant, DEFAULT_COURANT[numerics.solver])
+    max_courant = pick(numerics.max_courant, _default_courant(scene))
     preconditioner = (
         DEFAULT_VELOCITY_PRECONDITIONER[numerics.solver]
         if numerics.velocity_preconditioner == AUTO
@@ -300,6 +306,12 @@ def resolve(scene: Scene) -> ResolvedScene:
         steady_time=time_scale(pile) if scene.rest.stop == "steady" else None,
         steady_tolerance=scene.rest.steady_tolerance if scene.rest.stop == "steady" else None,
     )
+
+
+def _default_courant(scene: Scene) -> float:
+    if scene.numerics.solver == GRANULAR and scene.rheology.model == "muI":
+        return MU_I_COURANT
+    return DEFAULT_COURANT[scene.numerics.solver]
 
 
 # The bound on every cell's Courant number, where the step is the grains': twice theirs (the air

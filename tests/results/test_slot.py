@@ -69,10 +69,11 @@ def test_the_wall_friction_slot_agrees_with_the_resolved_one_within_five_percent
     # At a fraction of the cost: half the cells (two layers across the meshed half-width), so about
     # half the cell-steps (the work; wall times are the benchmarks', not a test's: they depend on what
     # else the machine runs). With the law that stops (issue 23) the cheap slot takes about the
-    # resolved one's steps (294 against 274: its side-wall friction fades below 1 % of sqrt(g H), the
-    # rest speed, so its last deceleration is the law's alone); with the creeping law it took fewer.
+    # resolved one's steps (294 against 274 at Courant 0.5, 553 against 455 at mu(I)'s default of
+    # 0.25: its side-wall friction fades below 1 % of sqrt(g H), the rest speed, so its last
+    # deceleration is the law's alone); with the creeping law it took fewer.
     assert cheap["cells"] * 2 == resolved["cells"]
-    assert cheap["cells"] * cheap["time_steps"] < 0.6 * resolved["cells"] * resolved["time_steps"]
+    assert cheap["cells"] * cheap["time_steps"] < 0.7 * resolved["cells"] * resolved["time_steps"]
 
 
 def test_the_resolved_slot_reports_its_deposit_across_the_width(slots: dict) -> None:

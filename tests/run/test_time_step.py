@@ -46,3 +46,15 @@ def test_halving_the_step_changes_the_deposit_by_less_than_one_percent(runs: dic
     assert half.runout_m == pytest.approx(default.runout_m, rel=0.01)
     assert half.final_height_m == pytest.approx(default.final_height_m, rel=0.01)
     assert abs(default.grain_volume_error) < 1e-4
+
+
+def test_mu_i_is_converged_in_its_default_step(tmp_path: Path, library: Path) -> None:
+    """mu(I) at granularInterFoam's Courant number of 0.5 moved Case I's runout by -1.2 % when the
+    step was halved (5 mm; 37.64 -> 37.19 cm); its default is 0.25, and halving that moves the
+    deposit by under 1 % (37.19 -> 37.11 cm; docs/model.md, "The time step and the law")."""
+    law = ("rheology.model=muI", "numerics.cell_size=0.005")
+    _, default = run(tmp_path, library, "mui", *law)
+    _, half = run(tmp_path, library, "mui-half", *law, "numerics.max_courant=0.125")
+    assert default.at_rest and half.at_rest
+    assert half.runout_m == pytest.approx(default.runout_m, rel=0.01)
+    assert half.final_height_m == pytest.approx(default.final_height_m, rel=0.01)

@@ -52,6 +52,20 @@ def test_auto_values() -> None:
     assert resolved.pressure_correctors == 2 and resolved.pressure_solver == "GAMG"
 
 
+def test_mu_i_takes_half_the_courant_number() -> None:
+    """docs/model.md, "The time step and the law": mu(I) at granularInterFoam's 0.5 was not converged
+    in the step (Case I's runout -1.2 % on halving it); at 0.25 it is."""
+    def courant(*overrides: str) -> tuple[float, float]:
+        resolved = resolve(load_scene(preset="case-i", overrides=list(overrides)))
+        return resolved.max_courant, resolved.max_alpha_courant
+
+    assert courant("rheology.model=muI") == (0.25, 0.25)
+    assert courant("rheology.model=muI", "numerics.max_courant=0.5") == (0.5, 0.5)
+    assert courant("rheology.model=muI", "numerics.solver=interFoam") == (0.25, 0.25)
+    assert courant() == (0.5, 0.5)
+    assert resolve(load_scene(preset="mui-slot")).max_courant == 0.25
+
+
 def test_pressure_correctors_grow_like_one_over_dx_with_interfoam_only() -> None:
     def resolved(cell: float, solver: str) -> ResolvedScene:
         return resolve(load_scene(preset="case-i", overrides=[f"numerics.cell_size={cell}", f"numerics.solver={solver}"]))
