@@ -61,15 +61,18 @@ def main() -> None:
         cells = cell_count(base)
         medians = {}
         rows = []
-        counts = sorted({int(r) for r in args.ranks.split(",")})
-        if 1 not in counts:
-            parser.error("--ranks must include 1: the speed-ups are against the serial run")
+        try:
+            counts = sorted({int(r) for r in args.ranks.split(",")})
+        except ValueError:
+            parser.error(f"--ranks {args.ranks!r}: whole numbers, comma-separated")
+        if 1 not in counts or counts[0] < 1:
+            parser.error("--ranks: counts of at least 1, 1 among them (the speed-ups are against the serial run)")
         for ranks in counts:
             walls = []
             for repeat in range(args.repeats):
                 case = Path(tmp) / f"np{ranks}-{repeat}"
                 shutil.copytree(base, case)
-                if ranks > 1:
+                if ranks > 1:  # as foampile.run.parallel.arrange cuts a case, with the y split besides
                     edit(case, "system/decomposeParDict", {"numberOfSubdomains": ranks, "method": "simple",
                                                            "simpleCoeffs.n": SPLITS[args.split].format(ranks=ranks)})
                     foam(case, "decomposePar")

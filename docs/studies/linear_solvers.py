@@ -1,14 +1,16 @@
 """The linear solvers' settings inside granularInterFoam's step (issue 24; docs/speed-accuracy.md, "Inside a step").
 
-    PYTHONPATH=. .venv/bin/python docs/studies/linear_solvers.py table PRESET CELL_SIZE [REPEATS] [NAMES]
+    PYTHONPATH=. .venv/bin/python docs/studies/linear_solvers.py table PRESET CELL_SIZE \
+        [REPEATS] [NAMES]
     PYTHONPATH=. .venv/bin/python docs/studies/linear_solvers.py scenes [INDEXES]
 
 ``table``: one scene to rest with each variant of the p_rgh and U solvers (VARIANTS: GAMG's smoother
 and coarsest level, PCG, the last solve's tolerance; GAMG for the momentum equation, or as the
 preconditioner of its PBiCGStab), edited into the rendered case's fvSolution (NAMES: a
-semicolon-separated choice of VARIANTS' names); prints each run's status, solver CPU, us per cell-step, iterations and deposit. ``scenes``: the last pressure
-solve's relative tolerance (0, the default, against 0.01 and 0.02) on the scenes of SCENES, with the
-deposit's and the CPU's change. Nothing is written but what is printed.
+semicolon-separated choice of VARIANTS' names); prints each run's status, solver CPU, us per
+cell-step, iterations and deposit. ``scenes``: the last pressure solve's relative tolerance (0,
+the default, against 0.01 and 0.02) on the scenes of SCENES, with the deposit's and the CPU's
+change. Nothing is written but what is printed.
 """
 
 from __future__ import annotations
@@ -34,8 +36,10 @@ U, U_FINAL = ("solvers", '"U.*"'), ("solvers", "UFinal")
 
 
 def gamg_preconditioner(**settings: object) -> dict:
-    """PBiCGStab's preconditioner for U and UFinal: GAMG (as numerics.velocity_preconditioner = GAMG
-    renders it: one V-cycle, GaussSeidel) with ``settings`` over it."""
+    """PBiCGStab's preconditioner for U and UFinal: GAMG (one V-cycle, GaussSeidel, as
+    numerics.velocity_preconditioner = GAMG renders it) with ``settings`` over it, edited into a
+    DILU case: the last pressure solve stays at DILU's 1e-7, where the option takes it to 1e-8
+    (the variant "... last pressure solve to 1e-8" is the option as it renders)."""
     given = {"preconditioner": "GAMG", "smoother": "GaussSeidel", "nVcycles": 1, **settings}
     return {(*name, "preconditioner"): given for name in (U, U_FINAL)}
 

@@ -73,7 +73,8 @@ def check_step(progress: Progress, limits: FailureLimits, initial_volume: float)
             Status.DIVERGED,
             f"the grain fraction spans {progress.alpha_min:.4g} to {progress.alpha_max:.4g} at t = {progress.time:g} s,"
             f" outside [0, 1] by more than {limits.alpha_tolerance:g}: the run lost boundedness (a Courant number too"
-            " large for its step, too few pressure correctors, or the last pressure solve too loose for the mesh:"
+            " large for its step, too few pressure correctors, a loose momentum solve (numerics.velocity_tolerance)"
+            " or last pressure solve (numerics.final_pressure_tolerance):"
             ' docs/model.md, "The grain fraction\'s bound")',
         )
     return None

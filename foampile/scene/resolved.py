@@ -59,7 +59,7 @@ DEFAULT_COURANT = {"interFoam": 0.25, "granularInterFoam": 0.5}
 # mu(I) with granularInterFoam: the law's viscosity follows the strain rate and the pressure of the
 # step before, and at 0.5 halving the step still moved Case I's runout by -1.2 % (5 mm) and the peer
 # scene's height by +1.2 %; at 0.25 halving it moves every deposit by under 1 % (Case I -0.2 %,
-# Case II's height -0.5 %, the peer scene +0.9 %), for 1.4-1.5x the CPU (docs/model.md, "The time
+# Case II's height -0.5 %, the peer scene +0.9 %), for 1.35-1.5x the CPU (docs/model.md, "The time
 # step and the law").
 MU_I_COURANT = 0.25
 DEFAULT_PRESSURE_SOLVER = {"interFoam": "PCG", "granularInterFoam": "GAMG"}
@@ -77,16 +77,18 @@ DEFAULT_FINAL_VELOCITY_TOLERANCE = {"interFoam": 0.0, "granularInterFoam": 0.01}
 # PBiCGStab's preconditioner for the momentum equation: DILU, whose iterations double per halving
 # of the cells with the viscous number nu dt/dx^2 (Case I, shipped law: 14 / 27 / 47 / 99 a step
 # at 10 / 5 / 2.5 / 1.25 mm). GAMG (one V-cycle per application) keeps them near flat (8.3 / 11.1 /
-# 13.7 / 18.5), but an iteration costs some four DILU ones: the same CPU per step at 5 and 2.5 mm,
-# 1.35x on Case II at 2.5 mm, 0.87x on Case I at 1.25 mm (with the last pressure solve at 1e-8,
-# below): it pays on the finest mesh measured only (docs/speed-accuracy.md, "Inside a step").
+# 13.7 / 18.5, the last with the pressure tolerance below), but an iteration costs some four DILU
+# ones: the same CPU per step at 5 and 2.5 mm, 1.35x on Case II at 2.5 mm, 0.87x on Case I at
+# 1.25 mm: it pays on the finest mesh measured only (docs/speed-accuracy.md, "Inside a step").
 DEFAULT_VELOCITY_PRECONDITIONER = {"interFoam": "DILU", "granularInterFoam": "DILU"}
 # The last pressure solve's absolute tolerance, by the momentum solve's preconditioner: the flux it
 # leaves diverges by about its tolerance, which takes the grain fraction above 1 where the flux
 # converges on full cells (docs/model.md, "The grain fraction's bound"). 1e-7 holds from 10 to 1 mm
 # with DILU (Case I: 1 + 6.2e-4 at 1.25 mm, 1 + 1.0e-4 at 1 mm); GAMG's answers took 1.25 mm to 1 + 1e-3
 # there, 1e-8 to 1 + 9e-5 for 4 more pressure iterations in the last solve (3 % of the CPU at 2.5 mm).
-DEFAULT_FINAL_PRESSURE_TOLERANCE = {"DILU": 1e-7, "GAMG": 1e-8}
+# Measured with granularInterFoam; interFoam with GAMG for its momentum solve takes the same, unmeasured.
+# ("none": smoothSolver, which takes no preconditioner.)
+FINAL_PRESSURE_TOLERANCE_BY_PRECONDITIONER = {"DILU": 1e-7, "GAMG": 1e-8, "none": 1e-7}
 # The Courant numbers set the step. Once the grains are slow (the end of the collapse, a pile at
 # rest) they would let it grow without bound, and the viscous number with it, beyond what the
 # pressure correctors converge; so the step is also kept to the Courant number's at half the
@@ -168,7 +170,8 @@ class ResolvedScene:
     velocity_tolerance: float = 0.01
     # The last corrector's (None: velocity_tolerance's, as cases recorded before it were run with).
     final_velocity_tolerance: float | None = None
-    # PBiCGStab's preconditioner for the momentum equation (DILU: cases recorded before it was chosen).
+    # PBiCGStab's preconditioner for the momentum equation, "none" with smoothSolver (DILU: cases
+    # recorded before it was chosen).
     velocity_preconditioner: str = "DILU"
     # The last pressure solve's absolute tolerance ("auto" resolved; cases recorded before it had 1e-7).
     final_pressure_tolerance: float = 1e-7
@@ -234,11 +237,7 @@ def resolve(scene: Scene) -> ResolvedScene:
 
     numerics = scene.numerics
     max_courant = pick(numerics.max_courant, _default_courant(scene))
-    preconditioner = (
-        DEFAULT_VELOCITY_PRECONDITIONER[numerics.solver]
-        if numerics.velocity_preconditioner == AUTO
-        else numerics.velocity_preconditioner
-    )
+    preconditioner = _velocity_preconditioner(numerics)
     max_alpha_courant = pick(numerics.max_alpha_courant, max_courant)
     # The steps are set to a few digits, as a person writes a step: the solver gets these values,
     # and case.json records them as it gets them (the first step too: derived.first_time_step).
@@ -301,14 +300,24 @@ def resolve(scene: Scene) -> ResolvedScene:
         ),
         velocity_preconditioner=preconditioner,
         final_pressure_tolerance=pick(
-            numerics.final_pressure_tolerance, DEFAULT_FINAL_PRESSURE_TOLERANCE[preconditioner]
+            numerics.final_pressure_tolerance, FINAL_PRESSURE_TOLERANCE_BY_PRECONDITIONER[preconditioner]
         ),
         steady_time=time_scale(pile) if scene.rest.stop == "steady" else None,
         steady_tolerance=scene.rest.steady_tolerance if scene.rest.stop == "steady" else None,
     )
 
 
+def _velocity_preconditioner(numerics: Numerics) -> str:
+    """PBiCGStab's preconditioner as the case runs with it; "none" for smoothSolver."""
+    if numerics.velocity_solver != "PBiCGStab":
+        return "none"
+    if numerics.velocity_preconditioner == AUTO:
+        return DEFAULT_VELOCITY_PRECONDITIONER[numerics.solver]
+    return numerics.velocity_preconditioner
+
+
 def _default_courant(scene: Scene) -> float:
+    """numerics.max_courant "auto": the solver's, and half of granularInterFoam's with mu(I)."""
     if scene.numerics.solver == GRANULAR and scene.rheology.model == "muI":
         return MU_I_COURANT
     return DEFAULT_COURANT[scene.numerics.solver]

@@ -250,11 +250,11 @@ def _check_solver(scene: Scene) -> None:
                     f"{key} = {float(value):g}{unit} is out of range for numerics.solver = {solver}:"
                     f" allowed {allowed}{unit}" + (' or "auto"' if f.default == AUTO else "")
                 )
-    if numerics.velocity_solver != "PBiCGStab" and numerics.velocity_preconditioner not in (AUTO, "DILU"):
+    if numerics.velocity_solver != "PBiCGStab" and numerics.velocity_preconditioner != AUTO:
         raise ConfigError(
             f"numerics.velocity_preconditioner = {_shown(numerics.velocity_preconditioner)} preconditions"
             f" PBiCGStab: numerics.velocity_solver = {_shown(numerics.velocity_solver)} takes none"
-            ' (allowed: "auto" or "DILU", or numerics.velocity_solver = "PBiCGStab")'
+            ' (allowed: "auto", or numerics.velocity_solver = "PBiCGStab")'
         )
     if solver == GRANULAR and not numerics.momentum_predictor:
         raise ConfigError(

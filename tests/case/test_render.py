@@ -93,6 +93,7 @@ def test_walls_follow_the_scene() -> None:
         (["numerics.solver=interFoam"], "DILU"),
         (["numerics.velocity_preconditioner=GAMG"], "GAMG"),
         (["numerics.solver=interFoam", "numerics.velocity_preconditioner=GAMG"], "GAMG"),
+        (["numerics.velocity_solver=smoothSolver"], "none"),
     ],
 )
 def test_the_momentum_solve_is_preconditioned_as_resolved(overrides: list[str], preconditioner: str) -> None:
@@ -100,6 +101,9 @@ def test_the_momentum_solve_is_preconditioned_as_resolved(overrides: list[str], 
     assert resolved.velocity_preconditioner == preconditioner
     solvers = parse_dictionary_text(render_case(resolved, LIBRARY)["system/fvSolution"])["solvers"]
     for name in ("Ux", "UFinal"):  # Ux: the first correctors', by the regular expression "U.*"
+        if preconditioner == "none":
+            assert solvers[name]["solver"] == "smoothSolver" and "preconditioner" not in solvers[name]
+            continue
         assert solvers[name]["solver"] == "PBiCGStab"
         given = solvers[name]["preconditioner"]
         if preconditioner == "GAMG":  # a sub-dictionary: one V-cycle per Krylov iteration

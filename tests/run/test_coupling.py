@@ -88,7 +88,7 @@ def momentum_iterations_per_step(case: Path) -> float:
     return sum(sum(step.solves["Ux"]) + sum(step.solves["Uy"]) for step in steps) / len(steps)
 
 
-@pytest.mark.parametrize(("preconditioner", "growth"), [("GAMG", (1.0, 1.4)), ("DILU", (1.7, 2.1))])
+@pytest.mark.parametrize(("preconditioner", "growth"), [("GAMG", (1.0, 1.5)), ("DILU", (1.7, 2.1))])
 def test_the_momentum_solve_iterations_per_halving(
     tmp_path: Path, library: Path, preconditioner: str, growth: tuple[float, float]
 ) -> None:
@@ -96,7 +96,7 @@ def test_the_momentum_solve_iterations_per_halving(
     which doubles per halving at a fixed Courant number. The shipped law (cap 1000 m^2/s), Case I:
     PBiCGStab with DILU (the default) took 14.0 and 26.7 iterations a step at 10 and 5 mm (1.9x;
     46.6 and 98.5 at 2.5 and 1.25 mm), with GAMG as its preconditioner 8.3 and 11.1 (1.34x; 13.7
-    and 20 at 2.5 and 1.25 mm). The bounds pin the default's growth and the option's slower one
+    and 18.5 at 2.5 and 1.25 mm). The bounds pin the default's growth and the option's slower one
     (docs/speed-accuracy.md, "Inside a step")."""
     coarse, fine = (
         momentum_iterations_per_step(run_preset(

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import pytest
 
+from foampile.scene import load_scene, resolve
 from support.runs import run_preset
 
 pytestmark = pytest.mark.openfoam
@@ -53,8 +54,9 @@ def test_mu_i_is_converged_in_its_default_step(tmp_path: Path, library: Path) ->
     step was halved (5 mm; 37.64 -> 37.19 cm); its default is 0.25, and halving that moves the
     deposit by under 1 % (37.19 -> 37.11 cm; docs/model.md, "The time step and the law")."""
     law = ("rheology.model=muI", "numerics.cell_size=0.005")
+    half_courant = resolve(load_scene(preset="case-i", overrides=list(law))).max_courant / 2
     _, default = run(tmp_path, library, "mui", *law)
-    _, half = run(tmp_path, library, "mui-half", *law, "numerics.max_courant=0.125")
+    _, half = run(tmp_path, library, "mui-half", *law, f"numerics.max_courant={half_courant}")
     assert default.at_rest and half.at_rest
     assert half.runout_m == pytest.approx(default.runout_m, rel=0.01)
     assert half.final_height_m == pytest.approx(default.final_height_m, rel=0.01)

@@ -60,6 +60,9 @@ def test_mu_i_takes_half_the_courant_number() -> None:
         return resolved.max_courant, resolved.max_alpha_courant
 
     assert courant("rheology.model=muI") == (0.25, 0.25)
+    # every cell's bound follows (twice the grains'), and the correctors stay granularInterFoam's 2
+    mu_i = resolve(load_scene(preset="case-i", overrides=["rheology.model=muI"]))
+    assert (mu_i.max_courant_all_cells, mu_i.pressure_correctors) == (0.5, 2)
     assert courant("rheology.model=muI", "numerics.max_courant=0.5") == (0.5, 0.5)
     assert courant("rheology.model=muI", "numerics.solver=interFoam") == (0.25, 0.25)
     assert courant() == (0.5, 0.5)

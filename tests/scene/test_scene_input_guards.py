@@ -282,6 +282,8 @@ def test_a_rejected_profile_is_quoted_back_only_in_part(tmp_path: Path) -> None:
     ("numerics.velocity_solver=smoothSolver numerics.velocity_preconditioner=GAMG",
      "numerics.velocity_preconditioner = 'GAMG' preconditions PBiCGStab: numerics.velocity_solver = 'smoothSolver'"
      " takes none"),
+    ("numerics.velocity_solver=smoothSolver numerics.velocity_preconditioner=DILU",
+     "numerics.velocity_preconditioner = 'DILU' preconditions PBiCGStab"),
 ])
 def test_what_the_coupling_cannot_do_is_one_line(override: str, start: str) -> None:
     with pytest.raises(ConfigError) as error:
@@ -300,7 +302,7 @@ def test_what_the_coupling_cannot_do_is_one_line(override: str, start: str) -> N
     ["numerics.momentum_predictor=false", "numerics.solver=interFoam"],
     ["numerics.max_courant=1", "numerics.max_alpha_courant=1"],
     ["numerics.max_courant=2", "numerics.solver=interFoam"],
-    ["numerics.velocity_solver=smoothSolver", "numerics.velocity_preconditioner=DILU"],
+    ["numerics.velocity_solver=smoothSolver"],
     ["numerics.velocity_preconditioner=GAMG", "numerics.solver=interFoam"],
 ])
 def test_what_the_coupling_can_do_passes(overrides: list[str]) -> None:
