@@ -94,7 +94,7 @@ def measure(case: Path, scene, fv_solution: dict) -> dict:
     cost = files.solver_cost(log)
     iterations = files.solver_iterations(log)
     steps = files.step_work(log)[1:-1]
-    momentum = sum(sum(s.solves.get("Ux", [])) + sum(s.solves.get("Uy", [])) for s in steps) / max(1, len(steps))
+    momentum = sum(s.iterations("Ux", "Uy") for s in steps) / max(1, len(steps))
     return {"status": str(record.status), "steps": record.steps, "rest_s": record.time_to_rest_s,
             "end_s": round(record.simulated_time_s, 3), "cpu_s": round(cost.cpu_time_s, 2),
             "us_per_cell_step": round(1e6 * cost.cpu_time_s / max(1, cost.steps) / record.cells, 2),

@@ -80,12 +80,13 @@ DEFAULT_FINAL_VELOCITY_TOLERANCE = {"interFoam": 0.0, "granularInterFoam": 0.01}
 # 13.7 / 18.5, the last with the pressure tolerance below), but an iteration costs some four DILU
 # ones: the same CPU per step at 5 and 2.5 mm, 1.35x on Case II at 2.5 mm, 0.87x on Case I at
 # 1.25 mm: it pays on the finest mesh measured only (docs/speed-accuracy.md, "Inside a step").
-DEFAULT_VELOCITY_PRECONDITIONER = {"interFoam": "DILU", "granularInterFoam": "DILU"}
+DEFAULT_VELOCITY_PRECONDITIONER = "DILU"  # both solvers
 # The last pressure solve's absolute tolerance, by the momentum solve's preconditioner: the flux it
 # leaves diverges by about its tolerance, which takes the grain fraction above 1 where the flux
-# converges on full cells (docs/model.md, "The grain fraction's bound"). 1e-7 holds from 10 to 1 mm
-# with DILU (Case I: 1 + 6.2e-4 at 1.25 mm, 1 + 1.0e-4 at 1 mm); GAMG's answers took 1.25 mm to 1 + 1e-3
-# there, 1e-8 to 1 + 9e-5 for 4 more pressure iterations in the last solve (3 % of the CPU at 2.5 mm).
+# converges on full cells (docs/model.md, "The grain fraction's bound"). 1e-7 holds from 10 to
+# 1.25 mm with DILU (Case I: 1 + 6.2e-4 at 1.25 mm; 1 + 1.0e-4 at 1 mm, run to t = 0.15 s only);
+# GAMG's answers took 1.25 mm to 1 + 1e-3 there, 1e-8 to 1 + 9e-5 for 4 more pressure iterations
+# in the last solve (3 % of the CPU at 2.5 mm).
 # Measured with granularInterFoam; interFoam with GAMG for its momentum solve takes the same, unmeasured.
 # ("none": smoothSolver, which takes no preconditioner.)
 FINAL_PRESSURE_TOLERANCE_BY_PRECONDITIONER = {"DILU": 1e-7, "GAMG": 1e-8, "none": 1e-7}
@@ -312,7 +313,7 @@ def _velocity_preconditioner(numerics: Numerics) -> str:
     if numerics.velocity_solver != "PBiCGStab":
         return "none"
     if numerics.velocity_preconditioner == AUTO:
-        return DEFAULT_VELOCITY_PRECONDITIONER[numerics.solver]
+        return DEFAULT_VELOCITY_PRECONDITIONER
     return numerics.velocity_preconditioner
 
 

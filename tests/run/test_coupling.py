@@ -85,7 +85,7 @@ def momentum_iterations_per_step(case: Path) -> float:
     """The Ux and Uy iterations of a step, summed, over the steps of a log (the first, which starts
     from rest, and the last, cut short where the run stopped, aside)."""
     steps = files.step_work(case / "log.granularInterFoam")[1:-1]
-    return sum(sum(step.solves["Ux"]) + sum(step.solves["Uy"]) for step in steps) / len(steps)
+    return sum(step.iterations("Ux", "Uy") for step in steps) / len(steps)
 
 
 @pytest.mark.parametrize(("preconditioner", "growth"), [("GAMG", (1.0, 1.5)), ("DILU", (1.7, 2.1))])

@@ -135,6 +135,11 @@ class StepWork:
         """How many times ``field`` was solved for in this step (``p_rgh``: the pressure solves)."""
         return len(self.solves.get(field, []))
 
+    def iterations(self, *fields: str) -> int:
+        """The linear-solver iterations of this step's solves of ``fields``, summed (``"Ux", "Uy"``:
+        the momentum solves')."""
+        return sum(sum(self.solves.get(field, [])) for field in fields)
+
 
 def step_work(log: Path) -> list[StepWork]:
     """Every time step of a solver log, in order (a step cut short by the end of the log included)."""
