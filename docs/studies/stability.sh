@@ -38,14 +38,14 @@ for name in $names; do
         mui-cap-courant) map "$name" numerics.max_courant rheology.viscosity_cap numerics.cell_size \
             "mu(I) (glass beads), cap regularisation: cap x max Courant x cell size" \
             --set rheology.model=muI --set rheology.regularisation=cap --set domain.runout_margin=2 \
-            --vary rheology.viscosity_cap=2,100,1000 --vary numerics.max_courant=0.25,0.5,1,2 \
+            --vary rheology.viscosity_cap=2,100,1000,10000 --vary numerics.max_courant=0.25,0.5,1 \
             --vary numerics.cell_size=0.005,0.0033 ;;
         shipped-cap-courant) map "$name" numerics.max_courant rheology.viscosity_cap numerics.cell_size \
             "the shipped law (bi_viscous), Case I: cap x max Courant x cell size" \
             --vary rheology.viscosity_cap=$caps --vary numerics.max_courant=0.25,0.5,1 \
             --vary numerics.cell_size=0.005,0.0025 ;;
         shipped-scenes)
-            for scene in case-ii peer axisymmetric slot; do
+            for scene in ${SCENES:-case-ii peer axisymmetric slot}; do  # SCENES: some of them
                 case "$scene" in
                     case-ii) SCENE="--preset case-ii" ;;
                     peer) SCENE="$peer --set numerics.end_time=1.5" ;;

@@ -245,7 +245,7 @@ def _run(
             resolved.rest_speed,
             resolved.rest_duration,
             resolved.rest_check_from,
-            sloped_mixture=scene.geometry.slope > 0 and scene.rheology.interface_stress == "mixture",
+            sloped_mixture=scene.geometry.slope > 0 and resolved.interface_stress == "mixture",
         )
     if failure is not None and tail is None:
         tail = log_tail(case_dir / log)

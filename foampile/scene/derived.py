@@ -43,6 +43,31 @@ def viscosity_cap(scene: Scene) -> float:
     return _pick(scene.rheology.viscosity_cap, auto)
 
 
+# mu(I)'s interface: a cell the interface crosses carries the grains' whole stress down to a grain
+# fraction of 0.1. With interFoam's mixing a film of grains thinner than a cell slides on a fraction
+# of its friction: on OpenFOAM-muI's scene 1.3 % of the grains ran on more than 2 cm beyond the
+# runout, to the far wall at a smaller step; with the whole stress 0.2-0.3 %. Down to 0.01 the
+# lightest cells get a hundred times the cap for their mass, and Case I's mu(I) runout moved 1.6 %
+# on halving the step (0.3 % at 0.1). docs/model.md, "The interface, and the thin tail". The shipped
+# law leaves no such tail and keeps the mixture; on a slope its bulk was measured at 0.01.
+MU_I_INTERFACE_STRESS = "bulk"
+MU_I_INTERFACE_ALPHA_MIN = 0.1
+INTERFACE_ALPHA_MIN = 0.01
+
+
+def interface_stress(scene: Scene) -> str:
+    """rheology.interface_stress: "auto" is bulk for mu(I), mixture for the shipped law."""
+    if scene.rheology.interface_stress != AUTO:
+        return scene.rheology.interface_stress
+    return MU_I_INTERFACE_STRESS if scene.rheology.model == "muI" else "mixture"
+
+
+def interface_alpha_min(scene: Scene) -> float:
+    """rheology.interface_alpha_min: "auto" is 0.1 for mu(I), 0.01 for the shipped law."""
+    auto = MU_I_INTERFACE_ALPHA_MIN if scene.rheology.model == "muI" else INTERFACE_ALPHA_MIN
+    return _pick(scene.rheology.interface_alpha_min, auto)
+
+
 def rest_speed(scene: Scene) -> float:
     """[m/s] rest.speed: "auto" is 1 % of sqrt(g H), or 5 % under the paper's regularisation."""
     fraction = REST_SPEED_FRACTION.get(scene.rheology.regularisation, STOPPING_REST_SPEED_FRACTION)

@@ -16,7 +16,16 @@ from typing import Any, Mapping
 
 from .._version import __version__
 from ..errors import ConfigError
-from .derived import first_time_step, rest_check_from, rest_duration, rest_speed, runout_threshold, viscosity_cap
+from .derived import (
+    first_time_step,
+    interface_alpha_min,
+    interface_stress,
+    rest_check_from,
+    rest_duration,
+    rest_speed,
+    runout_threshold,
+    viscosity_cap,
+)
 from .geometry import Mesh, estimate_runout, initial_volume, mesh_for, resolved_slot, time_scale, velocity_scale
 from .schema import AUTO, GRANULAR, GRAVITY, Numerics, Scene
 from .validation import finite_number, scene_from_dict, scene_to_dict
@@ -180,6 +189,10 @@ class ResolvedScene:
     # steady_tolerance (relative) over steady_time, sqrt(H/g) (None: it ends at rest).
     steady_time: float | None = None
     steady_tolerance: float | None = None
+    # What an interface cell carries of the grains' stress, and the bulk's floor ("auto" resolved;
+    # cases recorded before they were "auto" had these unless their scene said otherwise).
+    interface_stress: str = "mixture"
+    interface_alpha_min: float = 0.01
 
     @property
     def name(self) -> str:
@@ -293,7 +306,7 @@ def resolve(scene: Scene) -> ResolvedScene:
         side_wall=_side_wall(scene),
         wall_friction=_wall_friction(scene),
         viscosity_cap=viscosity_cap(scene),
-        max_courant_all_cells=_max_courant_all_cells(numerics, max_courant),
+        max_courant_all_cells=_max_courant_all_cells(scene, max_courant),
         alpha_correctors=int(pick(numerics.alpha_correctors, DEFAULT_ALPHA_CORRECTORS[numerics.solver])),
         velocity_tolerance=pick(numerics.velocity_tolerance, DEFAULT_VELOCITY_TOLERANCE[numerics.solver]),
         final_velocity_tolerance=pick(
@@ -305,6 +318,8 @@ def resolve(scene: Scene) -> ResolvedScene:
         ),
         steady_time=time_scale(pile) if scene.rest.stop == "steady" else None,
         steady_tolerance=scene.rest.steady_tolerance if scene.rest.stop == "steady" else None,
+        interface_stress=interface_stress(scene),
+        interface_alpha_min=interface_alpha_min(scene),
     )
 
 
@@ -330,14 +345,23 @@ def _default_courant(scene: Scene) -> float:
 # air ran away and took the grains with it (a mu(I) column at 1.56 mm; docs/model.md).
 ALL_CELLS_COURANT_FACTOR = 2.0
 MAX_ALL_CELLS_COURANT = 1.0
+# mu(I)'s bulk interface (its "auto"): at most 0.5. Its light interface cells carry the grains' whole
+# stress, and at the grains' Courant number 1 (every cell's 1.06) the flow ran away within a step
+# (Case I at 5 mm, cap 2 m^2/s: a floating-point exception, t = 0.35 s); at 0.5 every cap from 2 to
+# 10^4 m^2/s rests at every Courant number (docs/speed-accuracy.md, "Stability where methods fail").
+MAX_ALL_CELLS_COURANT_MU_I_BULK = 0.5
 
 
-def _max_courant_all_cells(numerics: Numerics, max_courant: float) -> float | None:
+def _max_courant_all_cells(scene: Scene, max_courant: float) -> float | None:
+    numerics = scene.numerics
     if numerics.solver != GRANULAR or numerics.courant_cells == "all":
         return None
     if numerics.max_courant_all_cells != AUTO:
         return float(numerics.max_courant_all_cells)
-    return min(ALL_CELLS_COURANT_FACTOR * max_courant, MAX_ALL_CELLS_COURANT)
+    bulk = scene.rheology.model == "muI" and interface_stress(scene) == "bulk"
+    return min(
+        ALL_CELLS_COURANT_FACTOR * max_courant, MAX_ALL_CELLS_COURANT_MU_I_BULK if bulk else MAX_ALL_CELLS_COURANT
+    )
 
 
 def _digits(significant: int, value: float) -> float:

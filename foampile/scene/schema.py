@@ -161,7 +161,7 @@ class Grains:
 
 RheologyModel = Literal["MohrCoulombVonMises", "muI"]
 Regularisation = Literal["paper", "cap", "exponential", "bi_viscous"]
-InterfaceStress = Literal["mixture", "bulk"]
+InterfaceStress = Literal["auto", "mixture", "bulk"]
 MuIPreset = Literal["glass_beads", "lagree2011"]
 
 # (mu_s, mu_2, I0) of the mu(I) presets: glass beads (Jop, Forterre & Pouliquen 2006) and the
@@ -212,19 +212,22 @@ class Rheology:
     )
     pressure_floor: float = _f(0.0, "pressure floor in the yield stress (and in mu(I)'s I)", "Pa", ge=0)
     interface_stress: InterfaceStress = _f(
-        "mixture",
+        AUTO,
         "what a cell the interface crosses carries of the grains' stress: mixture (alpha times it, as"
-        " interFoam mixes) or bulk (all of it above interface_alpha_min, as OpenFOAM-muI: a thin film stops"
-        " sooner, the free surface stiffens; docs/model.md)",
+        " interFoam mixes), bulk (all of it above interface_alpha_min, as OpenFOAM-muI: a thin film stops"
+        ' with the deposit, the free surface stiffens) or "auto" (bulk for muI, whose film otherwise runs on;'
+        " mixture for MohrCoulombVonMises; docs/model.md)",
     )
     pressure_average: bool = _f(
         True,
         "the law reads the mean of the last two time steps' pressures (false: the last one's): the"
         " coupling's step-to-step alternation cancels, which at large caps took a resting cell's yield stress",
     )
-    interface_alpha_min: float = _f(
-        0.01,
-        "interface_stress bulk: below this grain fraction a cell carries alpha / this of the grains' stress",
+    interface_alpha_min: float | str = _f(
+        AUTO,
+        "interface_stress bulk: below this grain fraction a cell carries alpha / this of the grains' stress,"
+        ' or "auto" (0.1 for muI: with 0.01 its deposit moved 1.6 % on halving the step; 0.01 for'
+        " MohrCoulombVonMises, whose slopes were measured with it; docs/model.md)",
         "",
         gt=0,
         le=1,
@@ -325,7 +328,8 @@ class Numerics:
     max_courant_all_cells: float | str = _f(
         AUTO,
         "granularInterFoam, courant_cells = grains: every cell's Courant number stays below this too, or"
-        ' "auto" (2 max_courant, at most 1: the air, convected with the last step\'s flux, must not run away)',
+        ' "auto" (2 max_courant, at most 1: the air, convected with the last step\'s flux, must not run away;'
+        " at most 0.5 with mu(I)'s bulk interface, whose light cells carry the grains' whole stress)",
         "",
         gt=0,
         le=1,

@@ -8,6 +8,7 @@ only mu(I) and the default slip length.
 
 from __future__ import annotations
 
+from .derived import interface_stress
 from .schema import AUTO, Scene
 
 
@@ -29,8 +30,8 @@ def unused_because(scene: Scene, key: str) -> str | None:
         )
     if key == "rheology.viscosity_cap" and rheology.regularisation == "exponential":
         return None  # the exponential law's viscosity at rest is its own, but the cap still bounds it
-    if key == "rheology.interface_alpha_min" and rheology.interface_stress != "bulk":
-        return f"rheology.interface_stress = {rheology.interface_stress}: {name} is the bulk interface's"
+    if key == "rheology.interface_alpha_min" and interface_stress(scene) != "bulk":
+        return f"rheology.interface_stress = {interface_stress(scene)}: {name} is the bulk interface's"
     if key == "rheology.strain_rate_scale" and rheology.regularisation != "exponential":
         return f"rheology.regularisation = {rheology.regularisation}: {name} is the exponential regularisation's"
     if key in ("rheology.mu_s", "rheology.mu_2", "rheology.i0", "rheology.mu_i_preset") and rheology.model != "muI":

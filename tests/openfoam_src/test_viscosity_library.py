@@ -25,6 +25,7 @@ from foampile.openfoam import files
 from foampile.openfoam.files import set_entries
 from foampile.openfoam.tools import run_tool
 from foampile.scene import load_scene
+from foampile.scene.derived import interface_alpha_min, interface_stress
 
 
 # The paper's regularisation as the library evaluates it, cell by cell from the last step's pressure
@@ -118,7 +119,7 @@ SHIPPED = ["rheology.pressure_floor=5", "rheology.viscosity_cap=0.5", "numerics.
 def shipped_case(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory, library: Path) -> Path:
     if request.param == "mixture":  # the default
         scene = load_scene(preset="case-i", overrides=SHIPPED)
-        assert (scene.rheology.regularisation, scene.rheology.interface_stress) == ("bi_viscous", "mixture")
+        assert (scene.rheology.regularisation, interface_stress(scene)) == ("bi_viscous", "mixture")
     else:
         scene = load_scene(preset="case-i", overrides=[*SHIPPED, "rheology.interface_stress=bulk"])
     case = tmp_path_factory.mktemp("viscosity") / request.param
@@ -138,7 +139,7 @@ def shipped_law(p: np.ndarray, grad_u: np.ndarray, alpha1: np.ndarray, *, bulk: 
     sin_phi = math.sin(math.radians(scene.grains.friction_angle))
     eta = r.alpha + np.maximum(p, r.pressure_floor) * sin_phi / np.maximum(gamma_dot, 1e-300)
     nu = np.minimum(eta / scene.grains.density, 0.5)
-    return nu / np.maximum(alpha1, r.interface_alpha_min) if bulk else nu
+    return nu / np.maximum(alpha1, interface_alpha_min(scene)) if bulk else nu
 
 
 @pytest.mark.openfoam

@@ -97,6 +97,25 @@ def test_granular_correctors_double_above_the_default_cap_or_courant_number() ->
         "rheology.viscosity_cap=2", "numerics.solver=interFoam")
 
 
+def test_mu_i_takes_the_grains_whole_stress_at_the_interface_and_the_shipped_law_the_mixture() -> None:
+    """mu(I)'s film ran on ahead of its deposit with the mixture (1.3 % of the grains beyond runout +
+    2 cm on the peer scene) and its deposit moved with the step at a floor of 0.01; with the bulk, a
+    grains' Courant number of 1 crashed unless every cell's was held at 0.5. The shipped law leaves
+    no tail (tests/results/test_thin_tail.py; docs/model.md)."""
+    def interface(*overrides: str) -> tuple[str, float, float | None]:
+        resolved = resolve(load_scene(preset="case-i", overrides=list(overrides)))
+        return resolved.interface_stress, resolved.interface_alpha_min, resolved.max_courant_all_cells
+
+    assert interface() == ("mixture", 0.01, 1.0)
+    assert interface("rheology.model=muI") == ("bulk", 0.1, 0.5)
+    assert interface("rheology.model=muI", "numerics.max_courant=1") == ("bulk", 0.1, 0.5)
+    assert interface("rheology.model=muI", "numerics.max_courant=0.125") == ("bulk", 0.1, 0.25)
+    assert interface("rheology.interface_stress=bulk") == ("bulk", 0.01, 1.0)  # the slopes', as measured
+    assert interface("rheology.model=muI", "rheology.interface_stress=mixture") == ("mixture", 0.1, 0.5)
+    assert interface("rheology.model=muI", "rheology.interface_alpha_min=0.01")[:2] == ("bulk", 0.01)  # as asked
+    assert resolve(load_scene(preset="mui-slot")).interface_stress == "bulk"
+
+
 def test_first_step_is_viscously_safe_for_a_large_cap() -> None:
     # With stock interFoam the grains start at rest with their viscosity at the cap: a first step at
     # the Courant guess (1.1e-4 s here, nu_max dt/dx^2 = 1700) diverged; 80 dx^2 / nu_max is the

@@ -47,7 +47,7 @@ class Law:
 
     @classmethod
     def from_scene(cls, scene: Scene) -> "Law":
-        from foampile.scene.derived import viscosity_cap
+        from foampile.scene.derived import interface_alpha_min, interface_stress, viscosity_cap
 
         r = scene.rheology
         mu_s, mu_2, i0 = r.mu_i_coefficients()
@@ -65,8 +65,8 @@ class Law:
             strain_rate_scale=r.strain_rate_scale,
             viscosity_cap=viscosity_cap(scene),
             pressure_floor=r.pressure_floor,
-            interface_stress=r.interface_stress,
-            interface_alpha_min=r.interface_alpha_min,
+            interface_stress=interface_stress(scene),
+            interface_alpha_min=interface_alpha_min(scene),
         )
 
     def inertial_number(self, gamma_dot: ArrayLike, p: ArrayLike) -> ArrayLike:
