@@ -49,6 +49,17 @@ def deposit_volume(x: np.ndarray, h: np.ndarray, mesh: Mesh) -> float:
     return float(np.sum(h) * mesh.dx)
 
 
+def tail_fraction(x: np.ndarray, h: np.ndarray, runout_m: float, mesh: Mesh) -> float:
+    """The share of a profile's grains beyond its runout: the film thinner than the threshold that a
+    continuum model can leave running on ahead of the deposit (docs/model.md, "The interface, and the
+    thin tail"). 0 for an empty profile."""
+    total = deposit_volume(x, h, mesh)
+    if total <= 0.0:
+        return 0.0
+    beyond = x > runout_m
+    return deposit_volume(x[beyond], h[beyond], mesh) / total
+
+
 def column_centres(mesh: Mesh) -> np.ndarray:
     """x of the centre of each column of cells [m]."""
     return (np.arange(mesh.nx) + 0.5) * mesh.dx

@@ -29,6 +29,9 @@ from .summary import POST_DIR, Summary, summarise, write_summary
 from .vtk import VTK_DIR, VtkExport
 
 ACROSS_CSV = "profiles_across.csv"
+# post's line names the film beyond the runout from this share of the grains on (mu(I)'s mixture left
+# 1.3 % on OpenFOAM-muI's scene; its bulk and the shipped law 0-0.3 %).
+TAIL_SAID = 0.005
 
 
 def _write_profiles_csv(path: Path, profiles: Profiles) -> None:
@@ -218,9 +221,12 @@ def _measure(
         if summary.eroded_depth_m is None
         else f" above the bed (eroded depth {summary.eroded_depth_m * 1000:.2g} mm)"
     )
+    # A film ahead of the deposit, below the runout's threshold, is said where it holds a share worth a look.
+    tail = summary.tail_fraction or 0.0
+    film = f" ({100 * tail:.1f} % of the grains beyond it, in a film below the threshold)" if tail >= TAIL_SAID else ""
     report(
         f"post: {'runout radius' if summary.kind == 'axisymmetric' else 'runout'} {summary.runout_m * 100:.1f} cm{bed}"
-        f"{summary.far_wall_note}{spread},"
+        f"{film}{summary.far_wall_note}{spread},"
         f" final height {summary.final_height_m * 100:.1f} cm,"
         f" t = {summary.t_final_s:g} s, {summary.ending},"
         f" grain volume error {summary.grain_volume_error:+.2e} -> {out}"

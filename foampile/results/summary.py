@@ -16,7 +16,7 @@ from ..run import RunRecord, Status
 from ..run.progress import time_to_rest
 from ..scene import Pile, ResolvedScene, scene_to_dict, time_scale
 from .bed import bed_profile
-from .deposit import height_ratio, normalised_runout, runout
+from .deposit import height_ratio, normalised_runout, runout, tail_fraction
 from .profiles import Profiles
 from .steady_layer import LayerProfile
 
@@ -66,6 +66,9 @@ class Summary:
     # against Bagnold's exact profile, and its surface speed.
     bagnold_error: float | None = None
     surface_speed_m_per_s: float | None = None
+    # The share of the grains beyond the runout, in a film thinner than the threshold (None: a summary
+    # written before it existed).
+    tail_fraction: float | None = None
 
     @property
     def far_wall_note(self) -> str:
@@ -161,8 +164,9 @@ def summarise(
         runout_spread: float | None = max(runouts) - min(runouts)
     else:
         width_spread, runout_spread = None, None
+    runout_m = runout(profiles.x, final, resolved.runout_threshold)
     return Summary(
-        runout_m=runout(profiles.x, final, resolved.runout_threshold),
+        runout_m=runout_m,
         final_height_m=float(final.max()),
         back_wall_height_m=float(profiles.heights[-1, 0]),
         t_final_s=float(profiles.times[-1]),
@@ -189,6 +193,7 @@ def summarise(
         eroded_depth_m=eroded_depth if bed > 0 else None,
         bagnold_error=layer.error if layer else None,
         surface_speed_m_per_s=float(layer.u[-1]) if layer else None,
+        tail_fraction=None if layer else tail_fraction(profiles.x, final, runout_m, mesh),
     )
 
 

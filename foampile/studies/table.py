@@ -17,6 +17,7 @@ RESULT_COLUMNS = (
     "runout_m",
     "final_height_m",
     "far_wall_reached",
+    "tail_fraction",
     "time_to_rest_s",
     "t_final_s",
     "wall_time_s",
@@ -39,6 +40,8 @@ def result_row(result: CaseResult) -> dict[str, Any]:
         "final_height_m": s.final_height_m if s else None,
         # True: the deposit lies against the far wall, its runout_m the box's length (a lower bound).
         "far_wall_reached": s.far_wall_reached if s else None,
+        # The share of the grains beyond the runout, in a film below its threshold (docs/model.md).
+        "tail_fraction": s.tail_fraction if s else None,
         "time_to_rest_s": s.time_to_rest_s if s else None,
         "t_final_s": s.t_final_s if s else None,
         "wall_time_s": s.wall_time_s if s else None,

@@ -48,4 +48,7 @@ def test_mu_i_leaves_no_thin_tail_and_the_mixture_did(tmp_path: Path, library: P
     case, mixture = run_peer(tmp_path, library, "mixture", "rheology.interface_stress=mixture")
     assert tail_fraction(case, mixture) > 0.015  # measured 2.39 %
     assert mixture.runout_m > default.runout_m  # the film drags the runout on: 48.1 against 44.6 cm
+    # post's own measure, the share beyond the runout itself, tells the two apart as well
+    assert mixture.tail_fraction is not None and default.tail_fraction is not None
+    assert mixture.tail_fraction > 2 * default.tail_fraction
     assert np.isclose(mixture.final_height_m, default.final_height_m, rtol=0.03)  # the pile's top is the law's
