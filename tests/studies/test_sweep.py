@@ -147,17 +147,28 @@ def test_each_row_records_the_solver_its_courant_number_and_the_foampile_version
         ("granularInterFoam", "0.5", __version__), ("interFoam", "0.25", __version__), ("", "", "")]
 
 
-def test_a_deposit_against_the_far_wall_is_said_on_the_sweeps_line() -> None:
-    summary = Summary(
+def a_summary() -> Summary:
+    return Summary(
         runout_m=0.2, final_height_m=0.1, back_wall_height_m=0.1, t_final_s=0.45, at_rest=True, time_to_rest_s=0.4,
         grain_volume_error=1e-6, runout_threshold_m=0.001, rest_speed_m_per_s=0.05, final_peak_speed_m_per_s=0.01,
         far_wall_reached=True, cells=540, cell_size_m=(0.01, 0.01), domain_m=(0.2, 0.12), wall_time_s=2.5,
         time_steps=100, openfoam_version="v1912", status=Status.AT_REST, scene={},
     )
+
+
+def test_a_deposit_against_the_far_wall_is_said_on_the_sweeps_line() -> None:
+    summary = a_summary()
     line = format_result(CaseResult("layer", {}, Status.AT_REST, "", summary))
     assert line.startswith("layer: at_rest, runout 20.0 cm (the deposit reaches the far wall: the runout is at least")
     assert "reaches the far wall" not in format_result(
         CaseResult("free", {}, Status.AT_REST, "", dataclasses.replace(summary, far_wall_reached=False)))
+
+
+def test_a_periodic_layer_is_told_by_its_surface_speed_not_a_runout() -> None:
+    layer = dataclasses.replace(a_summary(), surface_speed_m_per_s=0.09204, bagnold_error=0.00498, far_wall_reached=True)
+    line = format_result(CaseResult("bagnold", {}, Status.STEADY, "", layer))
+    assert line.startswith("bagnold: steady, a periodic layer, surface speed 0.09204 m/s, Bagnold error 0.50 %")
+    assert "runout" not in line and "far wall" not in line
 
 
 def test_default_jobs_is_one_per_usable_core() -> None:
