@@ -29,9 +29,10 @@ from .summary import POST_DIR, Summary, summarise, write_summary
 from .vtk import VTK_DIR, VtkExport
 
 ACROSS_CSV = "profiles_across.csv"
-# post's line names the film beyond the runout from this share of the grains on (mu(I)'s mixture left
-# 1.3 % on OpenFOAM-muI's scene; its bulk and the shipped law 0-0.3 %).
-TAIL_SAID = 0.005
+# post's line names the film beyond the runout from this share of the grains on (all of it beyond
+# the runout: mu(I)'s mixture left 1.6 % on OpenFOAM-muI's scene and 1.2 % in its slot; its bulk
+# 0.3-0.6 %, the shipped law's presets 0.01-0.25 %; measured 2026-12-24).
+TAIL_SAID = 0.01
 
 
 def _write_profiles_csv(path: Path, profiles: Profiles) -> None:
@@ -212,9 +213,8 @@ def _measure(
         else f" (across the width: h within {summary.width_spread_m * 100:.2g} cm, runout within"
         f" {summary.runout_spread_m * 100:.2g} cm)"
     )
-    if layer is not None:
-        error = "" if summary.bagnold_error is None else f", Bagnold error {100 * summary.bagnold_error:.2f} %"
-        report(f"post: a periodic layer, surface speed {summary.surface_speed_m_per_s:.4g} m/s{error} -> {out}")
+    if summary.layer_said is not None:
+        report(f"post: {summary.layer_said} -> {out}")
         return summary
     bed = (
         ""

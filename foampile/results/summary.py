@@ -66,9 +66,18 @@ class Summary:
     # against Bagnold's exact profile, and its surface speed.
     bagnold_error: float | None = None
     surface_speed_m_per_s: float | None = None
-    # The share of the grains beyond the runout, in a film thinner than the threshold (None: a summary
-    # written before it existed).
+    # The share of the grains beyond the runout, in a film thinner than the threshold (None: a periodic
+    # layer, a deposit over an erodible bed, or a summary written before it existed).
     tail_fraction: float | None = None
+
+    @property
+    def layer_said(self) -> str | None:
+        """A periodic layer as every line reporting it says it (None for a deposit): it fills its
+        channel, so its answer is its surface speed and its error against Bagnold's profile."""
+        if self.surface_speed_m_per_s is None:
+            return None
+        error = "" if self.bagnold_error is None else f", Bagnold error {100 * self.bagnold_error:.2f} %"
+        return f"a periodic layer, surface speed {self.surface_speed_m_per_s:.4g} m/s{error}"
 
     @property
     def far_wall_note(self) -> str:
@@ -193,7 +202,8 @@ def summarise(
         eroded_depth_m=eroded_depth if bed > 0 else None,
         bagnold_error=layer.error if layer else None,
         surface_speed_m_per_s=float(layer.u[-1]) if layer else None,
-        tail_fraction=None if layer else tail_fraction(profiles.x, final, runout_m, mesh),
+        # Not over an erodible bed: beyond the runout its "deposit" is the bed's erosion and fill.
+        tail_fraction=None if layer or bed > 0 else tail_fraction(profiles.x, final, runout_m, mesh),
     )
 
 

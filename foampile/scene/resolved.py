@@ -190,7 +190,7 @@ class ResolvedScene:
     steady_time: float | None = None
     steady_tolerance: float | None = None
     # What an interface cell carries of the grains' stress, and the bulk's floor ("auto" resolved;
-    # cases recorded before they were "auto" had these unless their scene said otherwise).
+    # a case recorded before they were "auto" reads them from its scene, which held them then).
     interface_stress: str = "mixture"
     interface_alpha_min: float = 0.01
 
@@ -217,6 +217,9 @@ class ResolvedScene:
         values = {k: v for k, v in data.items() if k != "format"}
         try:
             values["scene"] = scene_from_dict(values["scene"], check_mesh=False)
+            # A case recorded before the interface was "auto": its scene holds what it ran with.
+            values.setdefault("interface_stress", interface_stress(values["scene"]))
+            values.setdefault("interface_alpha_min", interface_alpha_min(values["scene"]))
             values["mesh"] = _typed(Mesh, values["mesh"])
             values["limits"] = _typed(FailureLimits, values["limits"])
             if values.get("wall_friction") is not None:

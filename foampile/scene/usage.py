@@ -31,7 +31,9 @@ def unused_because(scene: Scene, key: str) -> str | None:
     if key == "rheology.viscosity_cap" and rheology.regularisation == "exponential":
         return None  # the exponential law's viscosity at rest is its own, but the cap still bounds it
     if key == "rheology.interface_alpha_min" and interface_stress(scene) != "bulk":
-        return f"rheology.interface_stress = {interface_stress(scene)}: {name} is the bulk interface's"
+        given = rheology.interface_stress
+        said = given if given != AUTO else f"{given} ({interface_stress(scene)} for {rheology.model})"
+        return f"rheology.interface_stress = {said}: {name} is the bulk interface's"
     if key == "rheology.strain_rate_scale" and rheology.regularisation != "exponential":
         return f"rheology.regularisation = {rheology.regularisation}: {name} is the exponential regularisation's"
     if key in ("rheology.mu_s", "rheology.mu_2", "rheology.i0", "rheology.mu_i_preset") and rheology.model != "muI":

@@ -97,10 +97,8 @@ def format_result(result: CaseResult) -> str:
     if result.status == Status.AT_END_TIME:
         rest = f"stopped at t = {s.t_final_s:.3g} s as asked, " + (rest if s.at_rest else "not at rest")
     wall = f", {s.wall_time_s:.1f} s wall" if s.wall_time_s is not None else ""
-    if s.surface_speed_m_per_s is not None:  # a periodic layer fills its channel: no runout, no rest
-        error = "" if s.bagnold_error is None else f", Bagnold error {100 * s.bagnold_error:.2f} %"
-        speed = f"surface speed {s.surface_speed_m_per_s:.4g} m/s"
-        return f"{result.name}: {result.status}, a periodic layer, {speed}{error}{wall}"
+    if s.layer_said is not None:  # no runout, no rest
+        return f"{result.name}: {result.status}, {s.layer_said}{wall}"
     return (
         f"{result.name}: {result.status}, runout {100 * s.runout_m:.1f} cm{s.far_wall_note},"
         f" final height {100 * s.final_height_m:.1f} cm, {rest}{wall}"

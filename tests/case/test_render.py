@@ -136,6 +136,26 @@ def test_a_case_recorded_before_the_preconditioner_was_chosen_reads_as_dilu() ->
     assert (old.velocity_preconditioner, old.final_pressure_tolerance) == ("DILU", 1e-7)
 
 
+@pytest.mark.parametrize(("model", "stress", "floor"), [("MohrCoulombVonMises", "mixture", 0.01), ("muI", "bulk", 0.1)])
+def test_the_interface_is_rendered_as_resolved_for_each_law(model: str, stress: str, floor: float) -> None:
+    resolved = resolve(load_scene(preset="case-i", overrides=[f"rheology.model={model}"]))
+    grains = parse_dictionary_text(render_case(resolved, LIBRARY)["constant/transportProperties"])["grains"]
+    coefficients = grains[f"{model}Coeffs"]
+    assert (coefficients["interfaceStress"], float(coefficients["interfaceAlphaMin"])) == (stress, floor)
+
+
+def test_a_case_recorded_before_the_interface_was_auto_reads_the_interface_it_ran_with() -> None:
+    # Its scene held the interface itself then ("mixture", 0.01 unless it said otherwise).
+    for given, expected in (([], ("mixture", 0.01)), (["rheology.interface_stress=bulk"], ("bulk", 0.01))):
+        recorded = resolve(load_scene(preset="case-i", overrides=given)).to_json()
+        del recorded["interface_stress"], recorded["interface_alpha_min"]
+        recorded["scene"]["rheology"]["interface_alpha_min"] = 0.01
+        if not given:
+            recorded["scene"]["rheology"]["interface_stress"] = "mixture"
+        old = ResolvedScene.from_json(recorded)
+        assert (old.interface_stress, old.interface_alpha_min) == expected
+
+
 def test_write_case_refuses_to_overwrite(tmp_path: Path) -> None:
     scene = load_scene(preset="case-ii")
     case = tmp_path / "c"
