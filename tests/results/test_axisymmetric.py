@@ -59,10 +59,21 @@ def column(tmp_path_factory: pytest.TempPathFactory, library: Path) -> Path:
     return case
 
 
+# The shipped law at its default cap, and the cap's top (10^4 m^2/s) with the shipped law and with
+# mu(I) (issue 23: the 50 deg cone crashed in the momentum solve at caps 10-100 under issue 17's
+# work; docs/studies/cones.py maps both laws over caps 2-10^4, Courant 0.25-1 and 5-2.5 mm cells).
+LAWS = {
+    "shipped": [],
+    "shipped-cap-1e4": ["rheology.viscosity_cap=10000"],
+    "muI-cap-1e4": ["rheology.model=muI", "rheology.regularisation=cap", "rheology.viscosity_cap=10000"],
+}
+
+
+@pytest.mark.parametrize("law", list(LAWS))
 @pytest.mark.parametrize(("slope", "holds"), [(20.0, True), (50.0, False)])
 def test_a_cone_holds_below_the_friction_angle_and_fails_above(tmp_path: Path, library: Path, slope: float,
-                                                                holds: bool) -> None:
-    scene = load_scene(preset="case-i", overrides=CONE_SCENE)
+                                                                holds: bool, law: str) -> None:
+    scene = load_scene(preset="case-i", overrides=[*CONE_SCENE, *LAWS[law]])
     assert (slope < scene.grains.friction_angle) == holds
     case = write_heap(tmp_path / "cone", scene, library, Heap(height=CONE, slope=slope))
     run_tools(case)  # blockMesh, interFoam: the cone is in 0/alpha.grains
