@@ -71,6 +71,9 @@ DEFAULT_COURANT = {"interFoam": 0.25, "granularInterFoam": 0.5}
 # Case II's height -0.5 %, the peer scene +0.9 %), for 1.35-1.5x the CPU (docs/model.md, "The time
 # step and the law").
 MU_I_COURANT = 0.25
+# A steady layer (rest.stop = "steady") does not accelerate once spun up, so the law's lag costs it
+# nothing: the bagnold preset's error moved by under 0.06 points between 0.5 and 0.25 at 20 and 80
+# cells, its surface speed by 0.1 % (docs/kinds.md, "The Bagnold layer"), and it keeps the solver's.
 DEFAULT_PRESSURE_SOLVER = {"interFoam": "PCG", "granularInterFoam": "GAMG"}
 # One MULES correction with granularInterFoam: with the step set over the grains a second changed
 # the deposit by 0.1 % and cost a third of the phase fraction's time (docs/speed-accuracy.md).
@@ -336,8 +339,9 @@ def _velocity_preconditioner(numerics: Numerics) -> str:
 
 
 def _default_courant(scene: Scene) -> float:
-    """numerics.max_courant "auto": the solver's, and half of granularInterFoam's with mu(I)."""
-    if scene.numerics.solver == GRANULAR and scene.rheology.model == "muI":
+    """numerics.max_courant "auto": the solver's, and half of granularInterFoam's with mu(I) (but in a
+    steady layer)."""
+    if scene.numerics.solver == GRANULAR and scene.rheology.model == "muI" and scene.rest.stop != "steady":
         return MU_I_COURANT
     return DEFAULT_COURANT[scene.numerics.solver]
 
