@@ -59,13 +59,16 @@ def column(tmp_path_factory: pytest.TempPathFactory, library: Path) -> Path:
     return case
 
 
-# The shipped law at its default cap, and the cap's top (10^4 m^2/s) with the shipped law and with
-# mu(I) (issue 23: the 50 deg cone crashed in the momentum solve at caps 10-100 under issue 17's
-# work; docs/studies/cones.py maps both laws over caps 2-10^4, Courant 0.25-1 and 5-2.5 mm cells).
+# The shipped law at its default cap, the cap's top (10^4 m^2/s) with the shipped law and with mu(I),
+# and issue 17's two crashes on the 50 deg cone (a floating-point exception in the momentum solve at
+# t = 0.19 s: bi_viscous with the bulk interface at cap 100, and the paper's law at cap 100);
+# docs/studies/cones.py maps both laws over caps 2-10^4, Courant 0.25-1 and 5-2.5 mm cells (issue 23).
 LAWS = {
     "shipped": [],
     "shipped-cap-1e4": ["rheology.viscosity_cap=10000"],
     "muI-cap-1e4": ["rheology.model=muI", "rheology.regularisation=cap", "rheology.viscosity_cap=10000"],
+    "shipped-bulk-cap-100": ["rheology.interface_stress=bulk", "rheology.viscosity_cap=100"],
+    "paper-cap-100": ["rheology.regularisation=paper", "rheology.viscosity_cap=100"],
 }
 
 
