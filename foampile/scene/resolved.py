@@ -72,8 +72,8 @@ DEFAULT_COURANT = {"interFoam": 0.25, "granularInterFoam": 0.5}
 # step and the law").
 MU_I_COURANT = 0.25
 # A steady layer (rest.stop = "steady") does not accelerate once spun up, so the law's lag costs it
-# nothing: the bagnold preset's error moved by under 0.06 points between 0.5 and 0.25 at 20 and 80
-# cells, its surface speed by 0.1 % (docs/kinds.md, "The Bagnold layer"), and it keeps the solver's.
+# nothing: the bagnold preset's error moved by at most 0.03 points between 0.5 and 0.25 at 10 to 80
+# cells, its surface speed by under 0.05 % (docs/kinds.md, "The Bagnold layer"): it keeps the solver's.
 DEFAULT_PRESSURE_SOLVER = {"interFoam": "PCG", "granularInterFoam": "GAMG"}
 # One MULES correction with granularInterFoam: with the step set over the grains a second changed
 # the deposit by 0.1 % and cost a third of the phase fraction's time (docs/speed-accuracy.md).
