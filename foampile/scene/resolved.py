@@ -339,7 +339,7 @@ def _velocity_preconditioner(numerics: Numerics) -> str:
 
 
 def _default_courant(scene: Scene) -> float:
-    """numerics.max_courant "auto": the solver's, and half of granularInterFoam's with mu(I) (but in a
+    """numerics.max_courant "auto": the solver's, and half of granularInterFoam's with mu(I) (except in a
     steady layer)."""
     if scene.numerics.solver == GRANULAR and scene.rheology.model == "muI" and scene.rest.stop != "steady":
         return MU_I_COURANT
