@@ -10,6 +10,11 @@ Writes docs/studies/stability/cones-<law>.csv and .png (--former: cones-former.c
 failing settings); cases in
 ${STUDY_WORK:-/tmp/foampile-studies}/stability/cones.
 
+A run already in the work folder (its run.json) is read again, not re-run: remove the folder to
+re-make the map with other code. The 20 deg cone's "holds" is judged from 2 sqrt(H/g) to where the
+runner stopped it at rest (the test watches to t = 0.5 s), its grain volume error against its first
+written volume.
+
 A cone is no rectangle, so the runner is told what it starts from: setFields is given nothing to
 fill (the cone is already in 0/alpha.grains), and the recorded grain volume, against which the runner
 watches for drift, is the cone's as its cells sample it (per whole revolution, as the record is).
@@ -148,6 +153,9 @@ def run_cone(work: Path, law: str, slope: float, cap: float, courant: float, cel
     except Exception as error:  # a crash before the first write leaves nothing to read
         row["verdict"] = f"unread ({type(error).__name__})"
         return row
+    if not history or status["status"] != "at_rest":
+        # The test's criteria are about a run that ended; a failed one is judged by its status alone.
+        return row
     after = history["time_s"] > 2.0 * math.sqrt(CONE / GRAVITY)
     peak_after = float(history["peak_speed_m_per_s"][after].max()) if after.any() else math.nan
     drop = float(heights[0].max() - heights[-1].max())
@@ -195,8 +203,17 @@ def main() -> None:
     rows = []
     with ProcessPoolExecutor(args.jobs) as pool:
         futures = [pool.submit(run_cone, work, *point) for point in points]
-        for future in futures:
-            row = future.result()
+        for point, future in zip(points, futures):
+            try:
+                row = future.result()
+            except Exception as error:  # a case that could not be set up or meshed is a row too
+                law, slope, cap, courant, cell = point
+                row = {
+                    "case": f"{law}-slope{slope:g}-cap{cap:g}-co{courant:g}-dx{1000 * cell:g}mm",
+                    "law": law,
+                    "status": "error",
+                    "reason": str(error).splitlines()[0] if str(error) else type(error).__name__,
+                }
             rows.append(row)
             print(
                 ", ".join(
@@ -206,8 +223,9 @@ def main() -> None:
                 flush=True,
             )
     tables = {"former": laws} if args.former else {law: [law] for law in laws}
+    suffix = "-quick" if args.quick else ""  # a quick pass never replaces the map
     for name, members in tables.items():
-        out = HERE / "stability" / f"cones-{name}.csv"
+        out = HERE / "stability" / f"cones-{name}{suffix}.csv"
         with open(out, "w", newline="") as stream:
             writer = csv.DictWriter(stream, COLUMNS)
             writer.writeheader()

@@ -71,9 +71,6 @@ DEFAULT_COURANT = {"interFoam": 0.25, "granularInterFoam": 0.5}
 # Case II's height -0.5 %, the peer scene +0.9 %), for 1.35-1.5x the CPU (docs/model.md, "The time
 # step and the law").
 MU_I_COURANT = 0.25
-# A steady layer (rest.stop = "steady") does not accelerate once spun up, so the law's lag costs it
-# nothing: the bagnold preset's error moved by at most 0.03 points between 0.5 and 0.25 at 10 to 80
-# cells, its surface speed by under 0.05 % (docs/kinds.md, "The Bagnold layer"): it keeps the solver's.
 DEFAULT_PRESSURE_SOLVER = {"interFoam": "PCG", "granularInterFoam": "GAMG"}
 # One MULES correction with granularInterFoam: with the step set over the grains a second changed
 # the deposit by 0.1 % and cost a third of the phase fraction's time (docs/speed-accuracy.md).
@@ -338,6 +335,9 @@ def _velocity_preconditioner(numerics: Numerics) -> str:
     return numerics.velocity_preconditioner
 
 
+# A steady layer (rest.stop = "steady", a periodic layer only) does not accelerate once spun up: the
+# bagnold preset's error moved by at most 0.03 points between 0.5 and 0.25 at 10 to 80 cells, its
+# surface speed by under 0.05 % (docs/kinds.md, "The Bagnold layer"), so it keeps the solver's.
 def _default_courant(scene: Scene) -> float:
     """numerics.max_courant "auto": the solver's, and half of granularInterFoam's with mu(I) (except in a
     steady layer)."""

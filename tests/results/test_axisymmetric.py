@@ -61,7 +61,8 @@ def column(tmp_path_factory: pytest.TempPathFactory, library: Path) -> Path:
 
 # The shipped law at its default cap, the cap's top (10^4 m^2/s) with the shipped law and with mu(I),
 # and issue 17's two crashes on the 50 deg cone (a floating-point exception in the momentum solve at
-# t = 0.19 s: bi_viscous with the bulk interface at cap 100, and the paper's law at cap 100);
+# t = 0.19 s: bi_viscous with the bulk interface at cap 100, and the paper's law at cap 100, which
+# its viscosity, at most g H sin(phi) / (2 sqrt(beta)), about 0.5 m^2/s, never reaches);
 # docs/studies/cones.py maps both laws over caps 2-10^4, Courant 0.25-1 and 5-2.5 mm cells (issue 23).
 LAWS = {
     "shipped": [],

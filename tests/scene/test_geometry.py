@@ -69,6 +69,7 @@ def test_mu_i_takes_half_the_courant_number() -> None:
     assert resolve(load_scene(preset="mui-slot")).max_courant == 0.25
     # a steady layer does not accelerate: converged in time at the solver's 0.5 (docs/kinds.md)
     assert resolve(load_scene(preset="bagnold")).max_courant == 0.5
+    assert resolve(load_scene(preset="bagnold", overrides=["rest.stop=rest"])).max_courant == 0.25
 
 
 def test_pressure_correctors_grow_like_one_over_dx_with_interfoam_only() -> None:
