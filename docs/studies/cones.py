@@ -24,9 +24,9 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import itertools
 import json
-import math
 import os
 import shutil
 import subprocess
@@ -34,16 +34,17 @@ import sys
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-import numpy as np
-
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1] / "tests"))
 
-from support.verification import Heap, heap_alpha, write_heap  # noqa: E402
+from support.verification import Heap, heap_alpha, heap_motion, write_heap  # noqa: E402
 
 from foampile import RunFailed, library_path, load_scene, post_process, read_case, read_history, run_case  # noqa: E402
+from foampile.atomic import write_json  # noqa: E402
+from foampile.case import CASE_FILE  # noqa: E402
+from foampile.openfoam import files  # noqa: E402
 from foampile.results import read_profiles  # noqa: E402
-from foampile.scene import GRAVITY  # noqa: E402
+from foampile.results.deposit import column_centres, deposit_volume  # noqa: E402
 
 CONE = 0.05  # [m] the cones' height, as the test's
 # The test's scene without its short end time: here each run goes to rest (or to 2 s).
@@ -95,9 +96,8 @@ def cone_volume(case: Path, heap: Heap) -> float:
     """The cone as the cells sample it, per whole revolution (a wedge cell's volume is its angle
     times r dr dy: 2 pi r dx dy per revolution)."""
     mesh = read_case(case).mesh
-    radius = (np.arange(mesh.nx) + 0.5) * mesh.dx
-    alpha = heap_alpha(heap, mesh).reshape(mesh.ny, mesh.nx)
-    return float((alpha * 2 * math.pi * radius[None, :] * mesh.dx * mesh.dy).sum())
+    columns = heap_alpha(heap, mesh).reshape(mesh.ny, mesh.nx).sum(axis=0) * mesh.dy
+    return deposit_volume(column_centres(mesh), columns, mesh)
 
 
 def run_cone(work: Path, law: str, slope: float, cap: float, courant: float, cell: float) -> dict[str, object]:
@@ -126,14 +126,9 @@ def run_cone(work: Path, law: str, slope: float, cap: float, courant: float, cel
         if case.exists():
             shutil.rmtree(case)
         write_heap(case, load_scene(preset="case-i", overrides=overrides), library_path(), heap)
-        (case / "system" / "setFieldsDict").write_text(
-            "FoamFile { version 2.0; format ascii; class dictionary; object setFieldsDict; }\n"
-            "defaultFieldValues ();\nregions ();\n"
-        )
-        record = case / "case.json"
-        resolved = json.loads(record.read_text())
-        resolved["grain_volume"] = cone_volume(case, heap)
-        record.write_text(json.dumps(resolved, indent=2))
+        files.set_entries(case / "system" / "setFieldsDict", {"defaultFieldValues": [], "regions": []})
+        resolved = dataclasses.replace(read_case(case), grain_volume=cone_volume(case, heap))
+        write_json(case / CASE_FILE, resolved.to_json())
         try:
             run_case(case, report=lambda message: None, progress_stream=open(os.devnull, "w"))
         except RunFailed:
@@ -149,28 +144,24 @@ def run_cone(work: Path, law: str, slope: float, cap: float, courant: float, cel
     )
     try:
         history = read_history(case)
-        heights = read_profiles(case, read_case(case)).heights
+        resolved = read_case(case)
+        heights = read_profiles(case, resolved).heights
     except Exception as error:  # a crash before the first write leaves nothing to read
         row["verdict"] = f"unread ({type(error).__name__})"
         return row
     if not history or status["status"] != "at_rest":
         # The test's criteria are about a run that ended; a failed one is judged by its status alone.
         return row
-    after = history["time_s"] > 2.0 * math.sqrt(CONE / GRAVITY)
-    peak_after = float(history["peak_speed_m_per_s"][after].max()) if after.any() else math.nan
-    drop = float(heights[0].max() - heights[-1].max())
+    motion = heap_motion(history, heights, CONE)
     volume = history["grain_volume_m2"]
-    rest = 0.05 * math.sqrt(GRAVITY * CONE)
-    if slope < 34:
-        holds = peak_after < rest and drop < CONE / 5
-        verdict = "holds" if holds else "moves"
+    if slope < resolved.scene.grains.friction_angle:
+        verdict = "holds" if motion.holds else "moves"
     else:
-        fails = history["peak_speed_m_per_s"].max() > 3 * rest and drop > CONE / 5
-        verdict = "fails" if fails else "stands"
+        verdict = "fails" if motion.fails else "stands"
     row.update(
         verdict=verdict,
-        peak_speed_after_m_per_s=peak_after,
-        drop_m=drop,
+        peak_speed_after_m_per_s=motion.peak_after,
+        drop_m=motion.drop,
         grain_volume_error=float(volume[-1] / volume[0] - 1),
     )
     if status["status"] == "at_rest":

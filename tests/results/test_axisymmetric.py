@@ -32,8 +32,8 @@ import pytest
 
 from foampile.case import read_case
 from foampile.results import read_history, read_profiles
-from foampile.scene import GRAVITY, load_scene
-from support.verification import Heap, run_tools, write_heap
+from foampile.scene import load_scene
+from support.verification import Heap, heap_motion, run_tools, write_heap
 
 pytestmark = pytest.mark.openfoam
 
@@ -82,13 +82,12 @@ def test_a_cone_holds_below_the_friction_angle_and_fails_above(tmp_path: Path, l
     case = write_heap(tmp_path / "cone", scene, library, Heap(height=CONE, slope=slope))
     run_tools(case)  # blockMesh, interFoam: the cone is in 0/alpha.grains
     history, heights = read_history(case), read_profiles(case, read_case(case)).heights
-    after = history["time_s"] > 2.0 * math.sqrt(CONE / GRAVITY)
-    rest = 0.05 * math.sqrt(GRAVITY * CONE)
-    drop = heights[0].max() - heights[-1].max()
+    motion = heap_motion(history, heights, CONE)
+    rest = motion.rest_speed
     if holds:
-        assert history["peak_speed_m_per_s"][after].max() < rest and drop < CONE / 5
+        assert motion.peak_after < rest and motion.drop < CONE / 5
     else:
-        assert history["peak_speed_m_per_s"].max() > 3 * rest and drop > CONE / 5
+        assert motion.peak > 3 * rest and motion.drop > CONE / 5
     volume = history["grain_volume_m2"]  # per whole revolution here: m^3
     cone = math.pi * (CONE / math.tan(math.radians(slope))) ** 2 * CONE / 3
     assert volume[0] == pytest.approx(cone, rel=0.03)  # the cells' fractions sample the cone's surface

@@ -28,7 +28,7 @@ PEER_SCENE = Path(__file__).resolve().parents[2] / "benchmarks" / "scenes" / "pe
 BEYOND = 0.02  # [m] how far past the runout a grain counts as the tail's
 
 
-def tail_fraction(case: Path, summary: Summary) -> float:
+def share_2cm_beyond_runout(case: Path, summary: Summary) -> float:
     """The share of the grains (a plane, uniform mesh: of the summed grain fraction) beyond runout + 2 cm."""
     alpha = files.read_scalar(case, files.written_times(case)[-1], ALPHA_FIELD)
     x = files.cell_centres(case)[:, 0]
@@ -44,9 +44,9 @@ def run_peer(root: Path, library: Path, name: str, *overrides: str) -> tuple[Pat
 
 def test_mu_i_leaves_no_thin_tail_and_the_mixture_did(tmp_path: Path, library: Path) -> None:
     case, default = run_peer(tmp_path, library, "default")
-    assert tail_fraction(case, default) < 0.01  # measured 0.61 %
+    assert share_2cm_beyond_runout(case, default) < 0.01  # measured 0.61 %
     case, mixture = run_peer(tmp_path, library, "mixture", "rheology.interface_stress=mixture")
-    assert tail_fraction(case, mixture) > 0.015  # measured 2.39 %
+    assert share_2cm_beyond_runout(case, mixture) > 0.015  # measured 2.39 %
     assert mixture.runout_m > default.runout_m  # the film drags the runout on: 48.1 against 44.6 cm
     # post's own measure, the share beyond the runout itself, tells the two apart as well
     assert mixture.tail_fraction is not None and default.tail_fraction is not None

@@ -400,6 +400,42 @@ def heap_alpha(heap: Heap, mesh: Mesh, samples: int = 16) -> np.ndarray:
     return inside.reshape(mesh.ny, samples, mesh.nx, samples).mean(axis=(1, 3)).ravel()
 
 
+@dataclass(frozen=True)
+class HeapMotion:
+    """How a heap moved, by the heap tests' criteria: "holds" when, after the initial transient
+    2 sqrt(H/g), the peak grain speed stays below 5 % of sqrt(g H) and the top drops by less than a
+    fifth of the height; "fails" when the peak speed exceeds three times that and the top drops more."""
+
+    height: float  # [m]
+    peak_after: float  # [m/s] after the transient (NaN if the run ended before it)
+    peak: float  # [m/s] over the whole run
+    drop: float  # [m] of the top, first written profile to last
+
+    @property
+    def rest_speed(self) -> float:
+        return 0.05 * math.sqrt(GRAVITY * self.height)
+
+    @property
+    def holds(self) -> bool:
+        return self.peak_after < self.rest_speed and self.drop < self.height / 5
+
+    @property
+    def fails(self) -> bool:
+        return self.peak > 3 * self.rest_speed and self.drop > self.height / 5
+
+
+def heap_motion(history: dict[str, np.ndarray], heights: np.ndarray, height: float) -> HeapMotion:
+    """A heap's motion from its run's history (read_history) and profiles' heights (read_profiles)."""
+    speed = history["peak_speed_m_per_s"]
+    after = history["time_s"] > 2.0 * math.sqrt(height / GRAVITY)
+    return HeapMotion(
+        height=height,
+        peak_after=float(speed[after].max()) if after.any() else math.nan,
+        peak=float(speed.max()),
+        drop=float(heights[0].max() - heights[-1].max()),
+    )
+
+
 def write_heap(case: Path, scene: Scene, library: Path, heap: Heap) -> Path:
     """The scene's collapse case with the heap in place of the rectangle (run it without setFields)."""
     case = Path(case)
