@@ -258,7 +258,10 @@ def test_a_killed_sweep_stops_its_solvers_and_a_rerun_continues_them(tmp_path: P
             "--set", "numerics.end_time=1", "--vary", "grains.friction_angle=30,38.75,45,95", "--jobs", "2", str(out)]
     sweep = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     deadline = time.monotonic() + 60
-    while not list(out.glob("*/0.1")) and time.monotonic() < deadline:  # both solvers are under way
+    # Both solvers under way and each past its first write, so that the rerun has something to
+    # continue from in both (waiting for either one's alone let the other be killed before its
+    # first write: it then started afresh, and the check of its continuation below failed).
+    while len(list(out.glob("*/0.1"))) < 2 and time.monotonic() < deadline:
         time.sleep(0.2)
     assert len(solvers_running_in(out)) >= 2
     sweep.send_signal(signal.SIGTERM)
