@@ -66,11 +66,12 @@ STIFF_PRESSURE_CORRECTORS = 4
 # step), at 0.5.
 DEFAULT_COURANT = {"interFoam": 0.25, "granularInterFoam": 0.5}
 # mu(I) with granularInterFoam: the law's viscosity follows the strain rate and the pressure of the
-# step before, and at 0.5 halving the step still moved Case I's runout by -1.2 % (5 mm) and the peer
-# scene's height by +1.2 %; at 0.25 halving it moves every deposit by under 1 % (Case I -0.2 %,
-# Case II's height -0.5 %, the peer scene +0.9 %), for 1.35-1.5x the CPU (docs/model.md, "The time
-# step and the law").
-MU_I_COURANT = 0.25
+# step before, a first-order error in time where the collapse accelerates. At 0.5 halving the step
+# moved Case I's runout by -1.2 % (5 mm); at 0.25 the peer scene's height by +1.21 % (5 mm, its own
+# mesh); at 0.177 (0.25 / sqrt 2) halving moves every deposit measured by under 1 % (the peer scene
+# +0.90 % / +0.88 %; 0.2 missed by 0.01 points), for 1.3x the steps of 0.25 (docs/model.md, "The
+# time step and the law").
+MU_I_COURANT = 0.177
 DEFAULT_PRESSURE_SOLVER = {"interFoam": "PCG", "granularInterFoam": "GAMG"}
 # One MULES correction with granularInterFoam: with the step set over the grains a second changed
 # the deposit by 0.1 % and cost a third of the phase fraction's time (docs/speed-accuracy.md).

@@ -305,7 +305,7 @@ class Numerics:
     max_courant: float | str = _f(
         AUTO,
         'maximum Courant number: it sets the time step, or "auto" (granularInterFoam 0.5 over the grains,'
-        " 0.25 with rheology.model = muI unless rest.stop = steady; interFoam 0.25 over every cell)",
+        " 0.177 with rheology.model = muI unless rest.stop = steady; interFoam 0.25 over every cell)",
         "",
         gt=0,
         le=10,

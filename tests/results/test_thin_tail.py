@@ -6,7 +6,8 @@ With interFoam's mixing (rheology.interface_stress = mixture, mu(I)'s default be
 interface crosses carries alpha times the grains' stress, and a film thinner than a cell slides on
 ahead of the deposit: 2.4 % of the grains at 10 mm (1.3 % at 5 mm, where it reached the far wall at
 a smaller step). mu(I)'s "auto" interface, the grains' whole stress above a grain fraction of 0.1
-(bulk), stops it: 0.6 % at 10 mm (0.2-0.3 % at 5 mm), measured 2026-12-24.
+(bulk), stops it: 0.6 % at 10 mm (0.2-0.3 % at 5 mm), measured 2026-12-24 at mu(I)'s Courant
+number then, 0.25 (at its 0.177 since, 0.68 % and 2.42 %).
 """
 
 from __future__ import annotations
@@ -21,10 +22,10 @@ from foampile.openfoam import files
 from foampile.results import Summary, post_process
 from foampile.run import Status, run_case
 from foampile.scene import load_scene
+from support.runs import PEER_SCENE
 
 pytestmark = pytest.mark.openfoam
 
-PEER_SCENE = Path(__file__).resolve().parents[2] / "benchmarks" / "scenes" / "peer-2d.toml"
 BEYOND = 0.02  # [m] how far past the runout a grain counts as the tail's
 
 
@@ -44,10 +45,10 @@ def run_peer(root: Path, library: Path, name: str, *overrides: str) -> tuple[Pat
 
 def test_mu_i_leaves_no_thin_tail_and_the_mixture_did(tmp_path: Path, library: Path) -> None:
     case, default = run_peer(tmp_path, library, "default")
-    assert share_2cm_beyond_runout(case, default) < 0.01  # measured 0.61 %
+    assert share_2cm_beyond_runout(case, default) < 0.01  # measured 0.68 % (0.61 % at Courant 0.25)
     case, mixture = run_peer(tmp_path, library, "mixture", "rheology.interface_stress=mixture")
-    assert share_2cm_beyond_runout(case, mixture) > 0.015  # measured 2.39 %
-    assert mixture.runout_m > default.runout_m  # the film drags the runout on: 48.1 against 44.6 cm
+    assert share_2cm_beyond_runout(case, mixture) > 0.015  # measured 2.42 % (2.39 %)
+    assert mixture.runout_m > default.runout_m  # the film drags the runout on: 48.0 against 44.4 cm
     # post's own measure, the share beyond the runout itself, tells the two apart as well
     assert mixture.tail_fraction is not None and default.tail_fraction is not None
     assert mixture.tail_fraction > 2 * default.tail_fraction

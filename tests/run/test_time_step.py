@@ -14,13 +14,13 @@ from pathlib import Path
 import pytest
 
 from foampile.scene import load_scene, resolve
-from support.runs import run_preset
+from support.runs import PEER_SCENE, run_preset
 
 pytestmark = pytest.mark.openfoam
 
 
-def run(root: Path, library: Path, name: str, *overrides: str):
-    _, record, summary = run_preset(root, library, name, *overrides)
+def run(root: Path, library: Path, name: str, *overrides: str, scene_file: Path | None = None):
+    _, record, summary = run_preset(root, library, name, *overrides, scene_file=scene_file)
     return record, summary
 
 
@@ -51,12 +51,25 @@ def test_halving_the_step_changes_the_deposit_by_less_than_one_percent(runs: dic
 
 def test_mu_i_is_converged_in_its_default_step(tmp_path: Path, library: Path) -> None:
     """mu(I) at granularInterFoam's Courant number of 0.5 moved Case I's runout by -1.2 % when the
-    step was halved (5 mm; 37.64 -> 37.19 cm); its default is 0.25, and halving that moves the
-    deposit by under 1 % (37.19 -> 37.11 cm; docs/model.md, "The time step and the law")."""
+    step was halved (5 mm; 37.64 -> 37.19 cm); at 0.25 halving moved it by under 1 % (37.19 -> 37.11
+    cm), and so at its default of 0.177 (docs/model.md, "The time step and the law")."""
     law = ("rheology.model=muI", "numerics.cell_size=0.005")
     half_courant = resolve(load_scene(preset="case-i", overrides=list(law))).max_courant / 2
     _, default = run(tmp_path, library, "mui", *law)
     _, half = run(tmp_path, library, "mui-half", *law, f"numerics.max_courant={half_courant}")
+    assert default.at_rest and half.at_rest
+    assert half.runout_m == pytest.approx(default.runout_m, rel=0.01)
+    assert half.final_height_m == pytest.approx(default.final_height_m, rel=0.01)
+
+
+def test_the_peer_scene_is_converged_in_its_default_step(tmp_path: Path, library: Path) -> None:
+    """OpenFOAM-muI's column made 2D, at its own 5 mm (issue 24, goal 4): mu(I)'s former default of 0.25
+    moved the height by +1.21 % when halved (7.841 -> 7.936 cm), a first-order error from the law's
+    lag; at 0.177 halving moves the runout by +0.90 % and the height by +0.88 % (docs/model.md, "The
+    time step and the law")."""
+    half_courant = resolve(load_scene(PEER_SCENE)).max_courant / 2
+    _, default = run(tmp_path, library, "peer", scene_file=PEER_SCENE)
+    _, half = run(tmp_path, library, "peer-half", f"numerics.max_courant={half_courant}", scene_file=PEER_SCENE)
     assert default.at_rest and half.at_rest
     assert half.runout_m == pytest.approx(default.runout_m, rel=0.01)
     assert half.final_height_m == pytest.approx(default.final_height_m, rel=0.01)

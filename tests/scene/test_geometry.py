@@ -59,17 +59,17 @@ def test_mu_i_takes_half_the_courant_number() -> None:
         resolved = resolve(load_scene(preset="case-i", overrides=list(overrides)))
         return resolved.max_courant, resolved.max_alpha_courant
 
-    assert courant("rheology.model=muI") == (0.25, 0.25)
+    assert courant("rheology.model=muI") == (0.177, 0.177)
     # every cell's bound follows (twice the grains'), and the correctors stay granularInterFoam's 2
     mu_i = resolve(load_scene(preset="case-i", overrides=["rheology.model=muI"]))
-    assert (mu_i.max_courant_all_cells, mu_i.pressure_correctors) == (0.5, 2)
+    assert (mu_i.max_courant_all_cells, mu_i.pressure_correctors) == (0.354, 2)
     assert courant("rheology.model=muI", "numerics.max_courant=0.5") == (0.5, 0.5)
     assert courant("rheology.model=muI", "numerics.solver=interFoam") == (0.25, 0.25)
     assert courant() == (0.5, 0.5)
-    assert resolve(load_scene(preset="mui-slot")).max_courant == 0.25
+    assert resolve(load_scene(preset="mui-slot")).max_courant == 0.177
     # a steady layer does not accelerate: converged in time at the solver's 0.5 (docs/kinds.md)
     assert resolve(load_scene(preset="bagnold")).max_courant == 0.5
-    assert resolve(load_scene(preset="bagnold", overrides=["rest.stop=rest"])).max_courant == 0.25
+    assert resolve(load_scene(preset="bagnold", overrides=["rest.stop=rest"])).max_courant == 0.177
 
 
 def test_pressure_correctors_grow_like_one_over_dx_with_interfoam_only() -> None:
@@ -110,11 +110,11 @@ def test_mu_i_takes_the_grains_whole_stress_at_the_interface_and_the_shipped_law
         return resolved.interface_stress, resolved.interface_alpha_min, resolved.max_courant_all_cells
 
     assert interface() == ("mixture", 0.01, 1.0)
-    assert interface("rheology.model=muI") == ("bulk", 0.1, 0.5)
+    assert interface("rheology.model=muI") == ("bulk", 0.1, 0.354)
     assert interface("rheology.model=muI", "numerics.max_courant=1") == ("bulk", 0.1, 0.5)
     assert interface("rheology.model=muI", "numerics.max_courant=0.125") == ("bulk", 0.1, 0.25)
     assert interface("rheology.interface_stress=bulk") == ("bulk", 0.01, 1.0)  # the slopes', as measured
-    assert interface("rheology.model=muI", "rheology.interface_stress=mixture") == ("mixture", 0.1, 0.5)
+    assert interface("rheology.model=muI", "rheology.interface_stress=mixture") == ("mixture", 0.1, 0.354)
     assert interface("rheology.model=muI", "rheology.interface_alpha_min=0.01")[:2] == ("bulk", 0.01)  # as asked
     assert resolve(load_scene(preset="mui-slot")).interface_stress == "bulk"
 
