@@ -340,8 +340,8 @@ def _velocity_preconditioner(numerics: Numerics) -> str:
 # bagnold preset's error moved by at most 0.03 points between 0.5 and 0.25 at 10 to 80 cells, its
 # surface speed by under 0.05 % (docs/kinds.md, "The Bagnold layer"), so it keeps the solver's.
 def _default_courant(scene: Scene) -> float:
-    """numerics.max_courant "auto": the solver's, and half of granularInterFoam's with mu(I) (except in a
-    steady layer)."""
+    """numerics.max_courant "auto": the solver's, and MU_I_COURANT with mu(I) and granularInterFoam (except
+    in a steady layer)."""
     if scene.numerics.solver == GRANULAR and scene.rheology.model == "muI" and scene.rest.stop != "steady":
         return MU_I_COURANT
     return DEFAULT_COURANT[scene.numerics.solver]

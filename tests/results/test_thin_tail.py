@@ -7,7 +7,7 @@ interface crosses carries alpha times the grains' stress, and a film thinner tha
 ahead of the deposit: 2.4 % of the grains at 10 mm (1.3 % at 5 mm, where it reached the far wall at
 a smaller step). mu(I)'s "auto" interface, the grains' whole stress above a grain fraction of 0.1
 (bulk), stops it: 0.6 % at 10 mm (0.2-0.3 % at 5 mm), measured 2026-12-24 at mu(I)'s Courant
-number then, 0.25 (at its 0.177 since, 0.68 % and 2.42 %).
+number then, 0.25 (at its 0.177 since, at 10 mm: the bulk's 0.68 %, the mixture's 2.42 %).
 """
 
 from __future__ import annotations

@@ -80,7 +80,7 @@ def test_mu_i_at_a_huge_cap_leaves_the_top_of_a_squat_pile_untouched(tmp_path: P
     after_the_collapse = history["time_s"] > 0.3
     # The deposit does not jump (measured, the old coupling: 11 m/s at t = 0.67 s, against 1 m/s at
     # t = 0.13 s): after the collapse the peak speed never climbs more than 10 % above what it was at
-    # its start (at Courant 0.25, mu(I)'s default: 0.61 of a 1.07 m/s peak at t = 0.3 s, a bump from
+    # its start (at Courant 0.25, mu(I)'s default then: 0.61 of a 1.07 m/s peak at t = 0.3 s, a bump from
     # 0.53 to 0.57 m/s at t = 0.34 s, then a smooth fall). It was once held below half the peak, which
     # pinned Courant 0.5's deceleration (0.52 against 1.09 m/s).
     speed = history["peak_speed_m_per_s"][after_the_collapse]

@@ -14,13 +14,13 @@ from pathlib import Path
 import pytest
 
 from foampile.scene import load_scene, resolve
-from support.runs import PEER_SCENE, run_preset
+from support.runs import PEER_SCENE, run_preset, run_scene_file
 
 pytestmark = pytest.mark.openfoam
 
 
-def run(root: Path, library: Path, name: str, *overrides: str, scene_file: Path | None = None):
-    _, record, summary = run_preset(root, library, name, *overrides, scene_file=scene_file)
+def run(root: Path, library: Path, name: str, *overrides: str):
+    _, record, summary = run_preset(root, library, name, *overrides)
     return record, summary
 
 
@@ -66,10 +66,12 @@ def test_the_peer_scene_is_converged_in_its_default_step(tmp_path: Path, library
     """OpenFOAM-muI's column made 2D, at its own 5 mm (issue 24, goal 4): mu(I)'s former default of 0.25
     moved the height by +1.21 % when halved (7.841 -> 7.936 cm), a first-order error from the law's
     lag; at 0.177 halving moves the runout by +0.90 % and the height by +0.88 % (docs/model.md, "The
-    time step and the law")."""
+    time step and the law"). The margin is a tenth of a point: the runout moves 0.85-0.92 % per
+    halving at every step measured (its contour inside the front's last cell), so a change to the
+    solver or the law that moves it past 1 % shows here first."""
     half_courant = resolve(load_scene(PEER_SCENE)).max_courant / 2
-    _, default = run(tmp_path, library, "peer", scene_file=PEER_SCENE)
-    _, half = run(tmp_path, library, "peer-half", f"numerics.max_courant={half_courant}", scene_file=PEER_SCENE)
+    _, _, default = run_scene_file(tmp_path, library, "peer", PEER_SCENE)
+    _, _, half = run_scene_file(tmp_path, library, "peer-half", PEER_SCENE, f"numerics.max_courant={half_courant}")
     assert default.at_rest and half.at_rest
     assert half.runout_m == pytest.approx(default.runout_m, rel=0.01)
     assert half.final_height_m == pytest.approx(default.final_height_m, rel=0.01)

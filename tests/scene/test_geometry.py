@@ -52,9 +52,10 @@ def test_auto_values() -> None:
     assert resolved.pressure_correctors == 2 and resolved.pressure_solver == "GAMG"
 
 
-def test_mu_i_takes_half_the_courant_number() -> None:
+def test_mu_i_takes_a_smaller_courant_number() -> None:
     """docs/model.md, "The time step and the law": mu(I) at granularInterFoam's 0.5 was not converged
-    in the step (Case I's runout -1.2 % on halving it); at 0.25 it is."""
+    in the step (Case I's runout -1.2 % on halving it), nor at 0.25 on the peer scene (its height
+    +1.21 %); at 0.177 it is."""
     def courant(*overrides: str) -> tuple[float, float]:
         resolved = resolve(load_scene(preset="case-i", overrides=list(overrides)))
         return resolved.max_courant, resolved.max_alpha_courant
