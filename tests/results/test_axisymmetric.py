@@ -83,11 +83,7 @@ def test_a_cone_holds_below_the_friction_angle_and_fails_above(tmp_path: Path, l
     run_tools(case)  # blockMesh, interFoam: the cone is in 0/alpha.grains
     history, heights = read_history(case), read_profiles(case, read_case(case)).heights
     motion = heap_motion(history, heights, CONE)
-    rest = motion.rest_speed
-    if holds:
-        assert motion.peak_after < rest and motion.drop < CONE / 5
-    else:
-        assert motion.peak > 3 * rest and motion.drop > CONE / 5
+    assert (motion.holds if holds else motion.fails), motion
     volume = history["grain_volume_m2"]  # per whole revolution here: m^3
     cone = math.pi * (CONE / math.tan(math.radians(slope))) ** 2 * CONE / 3
     assert volume[0] == pytest.approx(cone, rel=0.03)  # the cells' fractions sample the cone's surface

@@ -17,12 +17,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from foampile.case import ALPHA_FIELD, write_case
+from foampile.case import ALPHA_FIELD
 from foampile.openfoam import files
-from foampile.results import Summary, post_process
-from foampile.run import Status, run_case
-from foampile.scene import load_scene
-from support.runs import PEER_SCENE
+from foampile.results import Summary
+from foampile.run import Status
+from support.runs import PEER_SCENE, run_scene_file
 
 pytestmark = pytest.mark.openfoam
 
@@ -37,10 +36,9 @@ def share_2cm_beyond_runout(case: Path, summary: Summary) -> float:
 
 
 def run_peer(root: Path, library: Path, name: str, *overrides: str) -> tuple[Path, Summary]:
-    case = root / name
-    write_case(load_scene(PEER_SCENE, overrides=["numerics.cell_size=0.01", *overrides]), case, library)
-    assert run_case(case, report=lambda m: None).status == Status.AT_REST
-    return case, post_process(case, report=lambda m: None)
+    case, record, summary = run_scene_file(root, library, name, PEER_SCENE, "numerics.cell_size=0.01", *overrides)
+    assert record.status == Status.AT_REST
+    return case, summary
 
 
 def test_mu_i_leaves_no_thin_tail_and_the_mixture_did(tmp_path: Path, library: Path) -> None:
