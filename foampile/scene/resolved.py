@@ -100,6 +100,10 @@ DEFAULT_VELOCITY_PRECONDITIONER = "DILU"  # both solvers
 # Measured with granularInterFoam; interFoam with GAMG for its momentum solve takes the same, unmeasured.
 # ("none": smoothSolver, which takes no preconditioner.)
 FINAL_PRESSURE_TOLERANCE_BY_PRECONDITIONER = {"DILU": 1e-7, "GAMG": 1e-8, "none": 1e-7}
+# With numerics.max_step_overshoot the last solve starts ten times looser than that and
+# granularInterFoam tightens it in the steps whose flux would take the grain fraction above 1 by
+# more than the bound (docs/model.md, "The grain fraction's bound"; measured from DILU's 1e-6).
+OVERSHOOT_CONTROL_LOOSENING = 10.0
 # The Courant numbers set the step. Once the grains are slow (the end of the collapse, a pile at
 # rest) they would let it grow without bound, and the viscous number with it, beyond what the
 # pressure correctors converge; so the step is also kept to the Courant number's at half the
@@ -318,7 +322,9 @@ def resolve(scene: Scene) -> ResolvedScene:
         ),
         velocity_preconditioner=preconditioner,
         final_pressure_tolerance=pick(
-            numerics.final_pressure_tolerance, FINAL_PRESSURE_TOLERANCE_BY_PRECONDITIONER[preconditioner]
+            numerics.final_pressure_tolerance,
+            FINAL_PRESSURE_TOLERANCE_BY_PRECONDITIONER[preconditioner]
+            * (OVERSHOOT_CONTROL_LOOSENING if numerics.max_step_overshoot > 0 else 1.0),
         ),
         steady_time=time_scale(pile) if scene.rest.stop == "steady" else None,
         steady_tolerance=scene.rest.steady_tolerance if scene.rest.stop == "steady" else None,

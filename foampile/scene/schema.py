@@ -411,10 +411,21 @@ class Numerics:
         AUTO,
         'absolute tolerance of the last pressure solve of a step, or "auto" (1e-7; 1e-8 with'
         " velocity_preconditioner GAMG: the flux it leaves unbounds the grain fraction on fine meshes,"
-        ' docs/model.md, "The grain fraction\'s bound")',
+        ' docs/model.md, "The grain fraction\'s bound"; ten times looser with max_step_overshoot, which tightens it)',
         "",
         gt=0,
         le=1e-5,
+    )
+    max_step_overshoot: float = _f(
+        0.0,
+        "granularInterFoam: the last pressure solve of a step goes on, ten times tighter each time and at most"
+        " three times, until dt max(-div phi, 0) over the cells of grains, the rise above 1 its flux leaves a"
+        " full cell the next step, is at most this; 0: off, its tolerance alone (an option, measured in"
+        ' docs/model.md, "The grain fraction\'s bound"; a tightening logs as another pressure solve)',
+        "",
+        ge=0,
+        lt=1e-3,
+        only=GRANULAR,
     )
     velocity_solver: VelocitySolver = _f(
         "PBiCGStab",

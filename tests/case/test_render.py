@@ -129,6 +129,35 @@ def test_the_last_pressure_solve_tolerance_follows_the_preconditioner(overrides:
     assert float(solvers["p_rgh"]["tolerance"]) == 1e-7 and float(solvers["p_rghFinal"]["relTol"]) == 0
 
 
+@pytest.mark.parametrize(
+    ("overrides", "bound", "tolerance"),
+    [
+        ([], None, 1e-7),
+        (["numerics.max_step_overshoot=1e-5"], 1e-5, 1e-6),
+        (["numerics.max_step_overshoot=1e-5", "numerics.velocity_preconditioner=GAMG"], 1e-5, 1e-7),
+    ],
+)
+def test_the_overshoot_control_is_rendered_only_when_asked(
+    overrides: list[str], bound: float | None, tolerance: float
+) -> None:
+    """numerics.max_step_overshoot: off by default; on, granularInterFoam's PIMPLE dictionary
+    carries it and the last pressure solve starts ten times looser than the preconditioner's own,
+    which the solver tightens where needed."""
+    resolved = resolve(load_scene(preset="case-i", overrides=overrides))
+    dictionary = parse_dictionary_text(render_case(resolved, LIBRARY)["system/fvSolution"])
+    if bound is None:
+        assert "maxStepOvershoot" not in dictionary["PIMPLE"]
+    else:
+        assert float(dictionary["PIMPLE"]["maxStepOvershoot"]) == bound
+    assert float(dictionary["solvers"]["p_rghFinal"]["tolerance"]) == resolved.final_pressure_tolerance
+    assert resolved.final_pressure_tolerance == pytest.approx(tolerance)
+
+
+def test_interfoam_refuses_the_overshoot_control() -> None:
+    with pytest.raises(FoampileError, match="max_step_overshoot"):
+        load_scene(preset="case-i", overrides=["numerics.solver=interFoam", "numerics.max_step_overshoot=1e-5"])
+
+
 def test_a_case_recorded_before_the_preconditioner_was_chosen_reads_as_dilu() -> None:
     recorded = resolve(load_scene(preset="case-i")).to_json()
     del recorded["velocity_preconditioner"], recorded["final_pressure_tolerance"]

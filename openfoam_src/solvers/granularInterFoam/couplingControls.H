@@ -24,6 +24,12 @@ Description
         maxCoAllCells    1;     // with grains: every cell's Courant number
                                 // stays below this too (default 0: no bound)
         reportPeak       no;    // a line a step: where the grains are fastest
+        maxStepOvershoot 0;     // granular: the last pressure solve goes on
+                                // (its tolerance / 10, at most 3 times)
+                                // until dt max(-div phi, 0), the rise above 1
+                                // it leaves a full cell the next step, is at
+                                // most this in every cell of grains (alpha >=
+                                // 0.5); 0: its tolerance alone
 
     "granular" needs the momentum predictor (the implicit momentum solve is
     what carries the stiff viscous operator) and Courant numbers (maxCo,
@@ -64,6 +70,7 @@ private:
     bool grainsCourant_;
     scalar maxCoAllCells_;
     bool reportPeak_;
+    scalar maxStepOvershoot_;
 
     static const Enum<method>& names()
     {
@@ -100,7 +107,8 @@ public:
         extrapolatePressure_(false),
         grainsCourant_(false),
         maxCoAllCells_(0),
-        reportPeak_(false)
+        reportPeak_(false),
+        maxStepOvershoot_(0)
     {
         read();
         Info<< "Pressure-velocity coupling: " << names()[method_];
@@ -137,6 +145,7 @@ public:
         grainsCourant_ = (cells == "grains");
         maxCoAllCells_ = dict.lookupOrDefault<scalar>("maxCoAllCells", 0);
         reportPeak_ = dict.lookupOrDefault<bool>("reportPeak", false);
+        maxStepOvershoot_ = dict.lookupOrDefault<scalar>("maxStepOvershoot", 0);
 
         if (viscousPressure_ < 0 || viscousPressure_ > 1)
         {
@@ -145,6 +154,10 @@ public:
         if (consistentFloor_ <= 0 || consistentFloor_ > 1)
         {
             bad(dict, "consistentFloor", consistentFloor_, "> 0 and <= 1");
+        }
+        if (maxStepOvershoot_ < 0)
+        {
+            bad(dict, "maxStepOvershoot", maxStepOvershoot_, ">= 0 (0: off)");
         }
         if (maxCoAllCells_ < 0)
         {
@@ -183,6 +196,7 @@ public:
     bool grainsCourant() const { return grainsCourant_; }
     scalar maxCoAllCells() const { return maxCoAllCells_; }
     bool reportPeak() const { return reportPeak_; }
+    scalar maxStepOvershoot() const { return maxStepOvershoot_; }
 };
 
 } // End namespace foampile

@@ -61,6 +61,10 @@ Description
       keeps its own limit, maxAlphaCo, and every cell a looser one,
       maxCoAllCells, so that the air, which the momentum equation convects
       with the last step's flux, cannot run away.
+    - With "maxStepOvershoot" (off by default) the last pressure solve of a
+      step goes on, ten times tighter, until the divergence its flux leaves
+      in the cells of grains, dt max(-div phi, 0), the grain fraction's rise
+      above 1 in a full cell the next step, is within it (pEqnGranular.H).
     - A static mesh (fvMesh, not dynamicFvMesh): the scenes are fixed boxes.
     - A per-step profile in the log ("Profile:" lines: CPU seconds of the
       phase fraction, the viscosity, the momentum equation, the pressure
@@ -82,6 +86,9 @@ Usage
         extrapolatePressure yes;
         CourantCells        grains;     // all (interFoam's, default) | grains
         maxCoAllCells       1;          // and every cell below this
+        maxStepOvershoot    0;          // > 0: the last pressure solve
+                                        // tightened until its flux's rise
+                                        // dt max(-div phi, 0) is below it
     }
     \endverbatim
 

@@ -97,6 +97,47 @@
         diagAt = -p_rghEqn.D();
 
         p_rghEqn.solve(mesh.solver(p_rgh.select(pimple.finalInnerIter())));
+
+        if (pimple.finalInnerIter() && coupling.maxStepOvershoot() > 0)
+        {
+            // What the last solve leaves of the flux's divergence, the next
+            // phase-fraction step turns into alpha > 1 where the flux converges
+            // on a full cell, by about dt (-div phi) (docs/model.md, "The grain
+            // fraction's bound"); where the grains are at rest it is a spurious
+            // velocity. So the solve goes on, ten times tighter each time, until
+            // that is within the bound in every cell of grains, rather than
+            // stopping at a normalised residual that is too tight for one scene
+            // and too loose for another. Over the cells of grains (alpha >= 0.5,
+            // as the grains' Courant number), not the full ones alone: counted
+            // over those, a deposit at rest in a 3D slot flickered back to
+            // 0.1 m/s (docs/model.md).
+            const scalar grainsCell = 0.5;
+            dictionary tighter(mesh.solver(p_rgh.select(true)));
+            scalar tolerance = tighter.get<scalar>("tolerance");
+            for (label attempt = 0; ; ++attempt)
+            {
+                const scalarField converging
+                (
+                    max(-fvc::div(phiHbyA - p_rghEqn.flux())().primitiveField(), scalar(0))
+                   *pos0(alpha1.primitiveField() - grainsCell)
+                );
+                const scalar overshoot = runTime.deltaTValue()*gMax(converging);
+                const bool within = overshoot <= coupling.maxStepOvershoot();
+                if (within || attempt == 3)
+                {
+                    // (The next step's dt, which the rise goes with, may be
+                    // somewhat larger than this one's: the bound is an estimate.)
+                    Info<< "Step overshoot: " << overshoot
+                        << " (last pressure solve to " << tolerance << ")"
+                        << (within ? "" : ", above the bound") << endl;
+                    break;
+                }
+                tolerance /= 10;
+                tighter.set("tolerance", tolerance);
+                tighter.set("relTol", 0);
+                p_rghEqn.solve(tighter);
+            }
+        }
         profile.lap(profile.pressureSolve);
 
         if (pimple.finalNonOrthogonalIter())
