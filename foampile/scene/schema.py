@@ -421,7 +421,8 @@ class Numerics:
         "granularInterFoam: the last pressure solve of a step goes on, ten times tighter each time and at most"
         " three times, until dt max(-div phi, 0) over the cells of grains, the rise above 1 its flux leaves a"
         " full cell the next step, is at most this; 0: off, its tolerance alone (an option, measured in"
-        ' docs/model.md, "The grain fraction\'s bound"; a tightening logs as another pressure solve)',
+        ' docs/model.md, "The grain fraction\'s bound": it pays with DILU, not with velocity_preconditioner'
+        " GAMG; a tightening logs as another pressure solve)",
         "",
         ge=0,
         lt=1e-3,
