@@ -47,6 +47,11 @@ STEPS = {"granularInterFoam": 8e-4, "interFoam": 4e-4}
 SPLITS = {"x": "({ranks} 1 1)", "y": "(1 {ranks} 1)"}
 
 
+def paired(serial: list[float], times: list[float]) -> list[float]:
+    """Each repeat's serial wall time over its own parallel one, run next to it."""
+    return [one / many for one, many in zip(serial, times, strict=True)]
+
+
 def speedups(walls: dict[int, list[float]], steps: dict[int, list[int]],
              side_by_side: list[float]) -> dict[int, dict[str, float]]:
     """Per rank count, from each repeat's wall times and steps (the serial count is 1): the ratio of
@@ -57,7 +62,7 @@ def speedups(walls: dict[int, list[float]], steps: dict[int, list[int]],
     availability = statistics.median(alone / both for alone, both in zip(serial, side_by_side, strict=True))
     figures = {}
     for ranks, times in walls.items():
-        pairs = [one / many for one, many in zip(serial, times, strict=True)]
+        pairs = paired(serial, times)
         per_step = [(one / n1) / (many / n)
                     for one, n1, many, n in zip(serial, steps[1], times, steps[ranks], strict=True)]
         figures[ranks] = {"speedup": statistics.median(serial) / statistics.median(times),
@@ -146,7 +151,7 @@ def main() -> None:
     figures = speedups(walls, steps, side_by_side)
     rows = []
     for ranks in counts:
-        pairs = [serial / wall for serial, wall in zip(walls[1], walls[ranks], strict=True)]
+        pairs = paired(walls[1], walls[ranks])
         rows.append({"solver": args.solver, "delta_t_s": delta_t, "cells": cells,
                      "steps": " ".join(str(n) for n in steps[ranks]), "to_rest": args.to_rest,
                      "ranks": ranks, "split": args.split, "fv_solution": " ".join(args.fv_solution),

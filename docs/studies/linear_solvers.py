@@ -127,10 +127,8 @@ def measure(case: Path, scene, fv_solution: dict) -> dict:
     iterations = files.solver_iterations(log)
     steps = files.step_work(log)[1:-1]
     momentum = sum(s.iterations("Ux", "Uy") for s in steps) / max(1, len(steps))
-    bounds = [line.values for line in map(files.parse_log_line, log.read_text().splitlines())
-              if line is not None and line.kind == "phase_bounds"]
     return {"status": str(record.status), "steps": record.steps, "rest_s": record.time_to_rest_s,
-            "alpha_overshoot": max((high - 1 for _, high in bounds), default=0.0),
+            "alpha_overshoot": files.grain_fraction_peak(log) - 1,
             "end_s": round(record.simulated_time_s, 3), "cpu_s": round(cost.cpu_time_s, 2),
             "us_per_cell_step": round(1e6 * cost.cpu_time_s / max(1, cost.steps) / record.cells, 2),
             "p_rgh_iterations": round(iterations.get("p_rgh", 0.0), 1),

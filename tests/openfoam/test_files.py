@@ -106,6 +106,8 @@ def test_a_granular_log_says_what_each_step_did() -> None:
                              "pressure": 0.00278001, "pressureSolve": 0.002601514, "other": 8.7323e-05}
     # The grains' Courant number is the one the step and foampile's checks go by, not the air's.
     assert files.parse_log_line("Courant Number of all cells max: 0.2660181") is None
+    # The largest grain fraction any step reported (the bound's margin used; docs/model.md).
+    assert files.grain_fraction_peak(FIXTURES / "logs" / "log.granularInterFoam") == 1.0000033
 
 
 def test_times_folders_and_completeness(tmp_path: Path) -> None:

@@ -15,19 +15,11 @@ from pathlib import Path
 
 import pytest
 
-from foampile.case import write_case
 from foampile.openfoam import files
-from foampile.run import RunFailed, run_case
-from foampile.scene import load_scene
+from foampile.run import RunFailed
 from support.runs import run_preset
 
 pytestmark = pytest.mark.openfoam
-
-
-def grain_fraction_peak(log: Path) -> float:
-    """The largest grain fraction the solver reported after any step."""
-    bounds = (files.parse_log_line(line) for line in log.read_text().splitlines())
-    return max(parsed.values[1] for parsed in bounds if parsed is not None and parsed.kind == "phase_bounds")
 
 
 def test_gamg_preconditioned_momentum_keeps_the_grain_fraction_bounded_at_1_25_mm(
@@ -38,7 +30,7 @@ def test_gamg_preconditioned_momentum_keeps_the_grain_fraction_bounded_at_1_25_m
         "numerics.stop_at=end_time", "numerics.end_time=0.11", "numerics.write_interval=0.11",
     )
     assert str(record.status) == "at_end_time", record.status
-    assert grain_fraction_peak(case / "log.granularInterFoam") < 1 + 2e-4
+    assert files.grain_fraction_peak(case / "log.granularInterFoam") < 1 + 2e-4
 
 
 def test_the_overshoot_control_keeps_a_loose_last_pressure_solve_bounded(tmp_path: Path, library: Path) -> None:
@@ -50,16 +42,14 @@ def test_the_overshoot_control_keeps_a_loose_last_pressure_solve_bounded(tmp_pat
     (1 + 4.8e-5 over its whole run to rest, against the default's 1 + 2.5e-4)."""
     first_steps = ["numerics.cell_size=0.0025", "numerics.stop_at=end_time", "numerics.end_time=0.06",
                    "numerics.write_interval=0.06"]
-    loose = load_scene(preset="case-i", overrides=[*first_steps, "numerics.final_pressure_tolerance=1e-6"])
-    write_case(loose, tmp_path / "loose", library)
     with pytest.raises(RunFailed) as failed:
-        run_case(tmp_path / "loose", report=lambda m: None)
+        run_preset(tmp_path, library, "loose", *first_steps, "numerics.final_pressure_tolerance=1e-6")
     assert str(failed.value.record.status) == "diverged", failed.value.record.reason
 
     case, record, _ = run_preset(tmp_path, library, "controlled", *first_steps, "numerics.max_step_overshoot=1e-5")
     assert str(record.status) == "at_end_time", record.status
     log = case / "log.granularInterFoam"
-    assert grain_fraction_peak(log) < 1 + 1e-4
+    assert files.grain_fraction_peak(log) < 1 + 1e-4
     reported = re.findall(r"^Step overshoot: \S+ \(last pressure solve to (\S+)\)", log.read_text(), re.M)
     tolerances = {float(tolerance) for tolerance in reported}
     assert min(tolerances) < 1e-6  # it tightened where it had to

@@ -99,6 +99,18 @@ def solver_cost(log: Path) -> SolverCost:
     return SolverCost(steps, cpu, clock)
 
 
+def grain_fraction_peak(log: Path) -> float:
+    """The largest grain fraction a solver log reports after any step (1 where nothing was reported):
+    how close a run came to the bound the runner stops at."""
+    peak = 1.0
+    with open(log, errors="replace") as stream:
+        for line in stream:
+            parsed = parse_log_line(line.rstrip("\n"))
+            if parsed is not None and parsed.kind == "phase_bounds":
+                peak = max(peak, parsed.values[1])
+    return peak
+
+
 _SOLVE = re.compile(
     r"Solving for (?P<field>\S+), Initial residual = (?P<initial>\S+), Final residual = (?P<final>\S+),"
     r" No Iterations (?P<iterations>\d+)"
