@@ -13,6 +13,7 @@ to t = 0.84 s at Courant 0.25, 13 correctors at 2 mm). With ``--to-rest`` the pr
 as `foampile run --np N` runs it, to rest with its own step, and the whole run's wall time and its
 wall time per step are compared (a run on two ranks may rest some steps later than the serial one).
 
+Each run's solver CPU time (the master rank's on several ranks) is recorded beside its wall time.
 The counts run interleaved within each repeat, and each repeat also runs the serial case twice at
 once, one copy per core: this machine is shared, and a slow spell then falls on every count alike,
 and the copies say whether the two cores were free ("core_availability": the serial run's wall time
@@ -37,7 +38,7 @@ from pathlib import Path
 
 from _common import append, edit, fixed_steps, foam, render
 
-from foampile.openfoam.files import cell_count
+from foampile.openfoam.files import cell_count, solver_cost
 from foampile.run import run_case
 from foampile.run.parallel import solver_command
 
@@ -134,13 +135,19 @@ def main() -> None:
 
         walls: dict[int, list[float]] = {ranks: [] for ranks in counts}
         steps: dict[int, list[int]] = {ranks: [] for ranks in counts}
+        cpus: dict[int, list[float]] = {ranks: [] for ranks in counts}
         side_by_side: list[float] = []
         for repeat in range(args.repeats):
             for ranks in counts:
-                wall, taken = one(Path(tmp) / f"np{ranks}-{repeat}", ranks)
+                case = Path(tmp) / f"np{ranks}-{repeat}"
+                wall, taken = one(case, ranks)
                 walls[ranks].append(wall)
                 steps[ranks].append(taken)
-                print(f"repeat {repeat}, {ranks} rank(s): {wall:.2f} s wall, {taken} steps", flush=True)
+                # The solver's own CPU time (the master rank's on several): beside the wall time,
+                # it says how much of a slow run was the machine's.
+                cpus[ranks].append(solver_cost(case / f"log.{args.solver}").cpu_time_s)
+                print(f"repeat {repeat}, {ranks} rank(s): {wall:.2f} s wall, {cpus[ranks][-1]:.2f} s solver CPU,"
+                      f" {taken} steps", flush=True)
             with ThreadPoolExecutor(2) as pool:
                 copies = [Path(tmp) / f"side-{repeat}-{k}" for k in range(2)]
                 pair = [wall for wall, _ in pool.map(lambda copy: one(copy, 1), copies)]
@@ -157,6 +164,8 @@ def main() -> None:
                      "ranks": ranks, "split": args.split, "fv_solution": " ".join(args.fv_solution),
                      "median_wall_s": round(statistics.median(walls[ranks]), 3),
                      "walls_s": " ".join(f"{w:.2f}" for w in walls[ranks]),
+                     "median_solver_cpu_s": round(statistics.median(cpus[ranks]), 3),
+                     "solver_cpus_s": " ".join(f"{c:.2f}" for c in cpus[ranks]),
                      "paired_speedups": " ".join(f"{p:.2f}" for p in pairs),
                      "side_by_side_s": " ".join(f"{w:.2f}" for w in side_by_side),
                      **{key: round(value, 3) for key, value in figures[ranks].items()}})
